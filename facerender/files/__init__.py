@@ -1,0 +1,1 @@
+"""Readers and writers of the thesis' files (.spl, .au, .mus, .file, .scr)."""
