@@ -1,0 +1,80 @@
+"""``facerender render SCRIPT --out DIR``: a script's frames as EXRs (or meshes) and previews."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..errors import InputError
+
+HELP = "render a .scr script to EXR frames (or OBJ/PLY meshes) with previews"
+
+
+def add_arguments(p):
+    p.add_argument("script", type=Path, metavar="SCRIPT", help="the .scr script")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder (created)")
+    p.add_argument("--format", choices=("exr", "obj", "ply"), default="exr",
+                   help="exr frames (default), or one obj/ply mesh a frame")
+    p.add_argument("--rig", type=Path, metavar="NAMEFILE", help="the rig's .file (default: the bundled rig)")
+    p.add_argument("--scene", default=None, metavar="NAME|PATH", help="studio (default), facs, or a .toml scene")
+    p.add_argument("--preset", choices=("preview", "final"), default=None,
+                   help="preview: 320x320, 12 spp, box filter; final: 1024x1024, 256 spp, Gaussian, AOVs")
+    p.add_argument("--res", metavar="WxH", help="image size, e.g. 512x512 (overrides the preset)")
+    p.add_argument("--spp", type=int, help="samples per pixel (overrides the preset)")
+    p.add_argument("--seed", type=int, default=None, help="sampler seed (default 0)")
+    p.add_argument("--filter", choices=("box", "gaussian"), default=None,
+                   help="reconstruction filter; box + a fixed seed is bit-identical run to run")
+    p.add_argument("--frames", metavar="A:B", help="frames A through B (inclusive); A: or :B or K")
+    p.add_argument("--resume", action="store_true", help="skip frames already complete with the same settings")
+    p.add_argument("--aov", metavar="LIST", help="extra EXR layers from an aov pass: depth,normal,albedo")
+    p.add_argument("--variant", metavar="NAME", help="Mitsuba variant (default llvm_ad_rgb, else scalar_rgb)")
+    p.add_argument("--no-preview", action="store_true", help="no PNGs, contact sheet or MP4")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def settings_from_args(args):
+    """RenderSettings from the preset, the scene file's [render] table and the options."""
+    from ..render.pipeline import PRESETS, RenderSettings, parse_res
+    from ..render.scene import load_scene
+
+    scene = args.scene or "studio"
+    spec = load_scene(scene)
+    base = {k: v for k, v in spec.render.items() if k in ("width", "height", "spp", "max_depth")}
+    if "filter" in spec.render:
+        base["rfilter"] = spec.render["filter"]
+    if args.preset:
+        base.update(PRESETS[args.preset])
+    if args.res:
+        base["width"], base["height"] = parse_res(args.res)
+    if args.spp is not None:
+        base["spp"] = args.spp
+    if args.seed is not None:
+        base["seed"] = args.seed
+    if args.filter:
+        base["rfilter"] = args.filter
+    if args.aov is not None:
+        base["aovs"] = tuple(a.strip() for a in args.aov.split(",") if a.strip())
+    if args.variant:
+        base["variant"] = args.variant
+    return RenderSettings(scene=scene, **base)
+
+
+def run(args) -> int:
+    from ..render.pipeline import render_sequence
+
+    if not args.script.is_file():
+        raise InputError("script not found", args.script)
+    if args.rig is not None and not args.rig.is_file():
+        raise InputError("rig name file not found", args.rig)
+    settings = settings_from_args(args)
+    if args.frames is not None:
+        from ..render.pipeline import parse_frames
+
+        parse_frames(args.frames, 1 << 30)  # syntax and order now; the range once the script is read
+    result = render_sequence(args.script, args.out, rig=args.rig, settings=settings, frames=args.frames,
+                             fmt=args.format, resume=args.resume, previews=not args.no_preview,
+                             progress=not args.quiet)
+    what = "meshes" if args.format != "exr" else "frames"
+    skipped = f", {len(result.skipped)} already complete" if result.skipped else ""
+    print(f"facerender render: {len(result.rendered)} {what} written to {args.out}{skipped}", file=sys.stderr)
+    return 0

@@ -1,0 +1,133 @@
+"""EXR frames: scene-linear RGBA with chromaticities, metadata and optional AOV layers.
+
+Written with the openexr package (``OpenEXR.File``), which writes the ``chromaticities``
+attribute that ``mi.Bitmap`` cannot. Each file appears complete or not at all: it is
+written to a hidden temporary file in the same folder and renamed over the target.
+
+Header attributes (besides the standard ones)
+
+==================  ======  ===================================================
+name                type    meaning
+==================  ======  ===================================================
+chromaticities      8 f     Rec.709 / sRGB primaries, D65 white (Mitsuba's RGB)
+frame               int     frame number (0 is the script's initial state)
+script              string  the script file
+zipper.<AU>.<side>  float   every zipper length, mask units (side 0 left, 1 right)
+variant             string  Mitsuba variant
+spp, seed           int     samples per pixel, sampler seed
+settingsHash        string  hash of everything that shapes the frame (--resume)
+software            string  ``facerender <version> / Mitsuba <version>``
+==================  ======  ===================================================
+
+Layers: ``R G B A`` (beauty), ``depth.Z``, ``normal.X/Y/Z`` (shading normal, world
+space), ``albedo.R/G/B``.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["REC709_CHROMATICITIES", "write_exr", "read_exr", "read_header", "is_complete", "zipper_attr",
+           "temp_path"]
+
+REC709_CHROMATICITIES = (0.64, 0.33, 0.30, 0.60, 0.15, 0.06, 0.3127, 0.3290)
+_LAYER_CHANNELS = {"depth": ("Z",), "normal": ("X", "Y", "Z"), "albedo": ("R", "G", "B")}
+
+
+def zipper_attr(key) -> str:
+    """Header name of a zipper length: ``("AU12", 0)`` -> ``"zipper.AU12.0"``."""
+    au, side = key
+    return f"zipper.{au}.{int(side)}"
+
+
+def temp_path(path: Path) -> Path:
+    """The hidden temporary file a frame is written to before the rename."""
+    path = Path(path)
+    return path.with_name(f".{path.name}.partial")
+
+
+def write_exr(path, rgba: np.ndarray, attributes: dict | None = None, layers: dict | None = None) -> Path:
+    """Write one frame atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+    rgba : (H, W, 4) float
+        Scene-linear RGBA.
+    attributes : dict of str -> int | float | str
+        Extra header attributes.
+    layers : dict of str -> (H, W, k) float, optional
+        AOV layers by name (``depth`` k=1, ``normal`` k=3, ``albedo`` k=3).
+    """
+    import OpenEXR
+
+    path = Path(path)
+    rgba = np.ascontiguousarray(rgba, np.float32)
+    if rgba.ndim != 3 or rgba.shape[2] != 4:
+        raise ValueError(f"expected (H, W, 4) RGBA, got {rgba.shape}")
+    header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage,
+              "chromaticities": REC709_CHROMATICITIES}
+    for k, v in (attributes or {}).items():
+        header[k] = v if isinstance(v, (int, str)) else float(v)
+    channels = {"RGBA": rgba}
+    for name, arr in (layers or {}).items():
+        arr = np.asarray(arr, np.float32)
+        if arr.ndim == 2:
+            arr = arr[..., None]
+        names = _LAYER_CHANNELS.get(name) or tuple("XYZW"[: arr.shape[2]])
+        for i, ch in enumerate(names):
+            channels[f"{name}.{ch}"] = np.ascontiguousarray(arr[..., i])
+    tmp = temp_path(path)
+    try:
+        with OpenEXR.File(header, channels) as f:
+            f.write(str(tmp))
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return path
+
+
+def read_header(path) -> dict:
+    """The header attributes of an EXR file as a plain dict."""
+    import OpenEXR
+
+    with OpenEXR.File(str(path)) as f:
+        h = f.header()
+        return {k: h[k] for k in h}
+
+
+def read_exr(path) -> tuple[np.ndarray, dict, dict]:
+    """(rgba (H, W, 4) float32, header dict, layers {name: (H, W, k)})."""
+    import OpenEXR
+
+    with OpenEXR.File(str(path), separate_channels=False) as f:
+        h = f.header()
+        header = {k: h[k] for k in h}
+        chans = {k: c.pixels for k, c in f.channels().items()}
+    rgba = chans.pop("RGBA")
+    layers: dict[str, list] = {}
+    for name in sorted(chans):
+        base = name.split(".", 1)[0]
+        layers.setdefault(base, []).append((name, chans[name]))
+    out = {}
+    for base, items in layers.items():
+        order = _LAYER_CHANNELS.get(base)
+        items.sort(key=lambda it: order.index(it[0].split(".", 1)[1]) if order else it[0])
+        out[base] = np.stack([a if a.ndim == 2 else a[..., 0] for _, a in items], axis=-1)
+    return np.asarray(rgba, np.float32), header, out
+
+
+def is_complete(path, settings_hash: str) -> bool:
+    """True if ``path`` is a readable frame rendered with ``settings_hash``."""
+    path = Path(path)
+    if not path.is_file():
+        return False
+    try:
+        rgba, header, _ = read_exr(path)
+    except Exception:  # truncated or foreign file: render it again
+        return False
+    return header.get("settingsHash") == settings_hash and rgba.ndim == 3

@@ -1,0 +1,68 @@
+"""Materials: the skin preset (on the Phong BSDF) and the eye materials.
+
+Every function returns a ``mi.load_dict`` BSDF dict for the current variant. The skin is
+wrapped in ``twosided`` so a mask tessellated with either winding shades the same.
+
+The eye globe is a sphere whose local +z is turned to look along -y (out of the face);
+Mitsuba's sphere maps ``v = theta / pi`` from that pole, so a texture that depends only
+on ``v`` paints the pupil (theta < 9 deg), the iris (theta < 29 deg, a limbal ring at its
+edge) and the sclera. A smooth ``plastic`` coat (IOR 1.376, the cornea's) over it gives
+the wet, glossy look and sharp catchlights.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .phong import bsdf_dict
+
+__all__ = ["SKIN", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "PUPIL_DEG", "IRIS_DEG"]
+
+#: The skin preset: a light, slightly ruddy diffuse base and a broad, weak sheen
+#: (kd + ks <= 1 per channel).
+SKIN = {"kd": [0.62, 0.43, 0.36], "ks": [0.05, 0.05, 0.05], "exponent": 18.0}
+PUPIL_DEG = 9.0
+IRIS_DEG = 29.0
+SCLERA = (0.78, 0.74, 0.70)
+IRIS = (0.20, 0.12, 0.06)
+LIMBUS = (0.06, 0.04, 0.03)
+PUPIL = (0.01, 0.01, 0.01)
+
+
+def skin_bsdf(kd=None, ks=None, exponent=None, variant: str | None = None) -> dict:
+    """The skin preset (``SKIN``), any field overridden, two-sided."""
+    p = dict(SKIN)
+    for k, v in (("kd", kd), ("ks", ks), ("exponent", exponent)):
+        if v is not None:
+            p[k] = v
+    return {"type": "twosided", "material": bsdf_dict(p["kd"], p["ks"], p["exponent"], variant)}
+
+
+def eye_texture(iris=IRIS, height: int = 128) -> np.ndarray:
+    """The eye's albedo as a function of v = theta / pi: (height, 4, 3) float32, linear RGB."""
+    theta = (np.arange(height) + 0.5) / height * 180.0
+    rgb = np.empty((height, 3), np.float32)
+    rgb[:] = SCLERA
+    iris_mask = theta < IRIS_DEG
+    # Radial fibres: the iris darkens toward the limbus.
+    t = np.clip(theta / IRIS_DEG, 0.0, 1.0)[:, None]
+    rgb[iris_mask] = (np.asarray(iris) * (1.2 - 0.5 * t) + np.asarray(LIMBUS) * (0.5 * t))[iris_mask]
+    ring = (theta > IRIS_DEG - 2.5) & iris_mask
+    rgb[ring] = LIMBUS
+    rgb[theta < PUPIL_DEG] = PUPIL
+    return np.ascontiguousarray(np.repeat(rgb[:, None, :], 4, axis=1))
+
+
+def eye_bsdf(iris=IRIS) -> dict:
+    """Sclera, iris and pupil as a texture under a glossy cornea coat."""
+    import mitsuba as mi
+
+    tex = {"type": "bitmap", "bitmap": mi.Bitmap(eye_texture(iris)), "filter_type": "bilinear",
+           "wrap_mode": "clamp", "raw": True}
+    return {"type": "plastic", "int_ior": 1.376, "diffuse_reflectance": tex}
+
+
+def diffuse_bsdf(rgb) -> dict:
+    """A plain Lambertian BSDF (backdrops)."""
+    return {"type": "diffuse", "reflectance": {"type": "rgb", "value": [float(c) for c in rgb]}}
+

@@ -1,0 +1,220 @@
+"""Scene files (``scenes/*.toml``) and the ``mi.load_dict`` dict built from them.
+
+A scene file holds the look (camera framing, lights, backdrop, materials, default render
+settings); the face mesh and the eye globes are filled in by the pipeline. See
+``docs/rendering.md`` for the format; ``scenes/studio.toml`` and ``scenes/facs.toml`` are
+the bundled looks.
+
+Notes
+-----
+=============  ================================================================
+quantity       unit / convention
+=============  ================================================================
+positions      mask units; x = face's left, y = depth (+y into the head), z = up
+fov            degrees, vertical (``fov_axis = "y"``)
+radiance       linear RGB (Rec.709 / sRGB primaries, scene-linear)
+=============  ================================================================
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..paths import scenes_dir
+
+__all__ = ["SceneSpec", "Camera", "load_scene", "scene_names", "fit_camera", "build_scene_dict"]
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A pinhole camera: ``origin`` looks at ``target``; ``fov`` vertical, in degrees."""
+
+    origin: tuple
+    target: tuple
+    up: tuple = (0.0, 0.0, 1.0)
+    fov: float = 28.0
+
+
+@dataclass(frozen=True)
+class SceneSpec:
+    """One scene file, validated. ``data`` is the parsed TOML (read-only by convention)."""
+
+    name: str
+    path: Path
+    data: dict = field(compare=False, repr=False)
+
+    @property
+    def render(self) -> dict:
+        return self.data.get("render", {})
+
+    def text(self) -> str:
+        """The file's text (part of the --resume settings hash)."""
+        return self.path.read_text(encoding="utf-8")
+
+
+def scene_names() -> list[str]:
+    """The bundled scenes' names (``scenes/*.toml``)."""
+    return sorted(p.stem for p in scenes_dir().glob("*.toml"))
+
+
+def load_scene(name_or_path: str | Path = "studio") -> SceneSpec:
+    """Read and check a scene: a bundled name (``studio``, ``facs``) or a .toml path.
+
+    Raises
+    ------
+    InputError
+        No such scene, bad TOML, or a missing / malformed field (with the file).
+    """
+    p = Path(name_or_path)
+    if p.suffix != ".toml":
+        p = scenes_dir() / f"{name_or_path}.toml"
+        if not p.is_file():
+            raise InputError(f"no scene {str(name_or_path)!r}; bundled scenes: {', '.join(scene_names())}, "
+                             "or give the path of a .toml scene file")
+    elif not p.is_file():
+        raise InputError("scene file not found", p)
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        m = getattr(exc, "lineno", None)
+        raise InputError(f"not valid TOML: {exc}", p, m) from None
+    _check(data, p)
+    return SceneSpec(name=str(data.get("name", p.stem)), path=p.resolve(), data=data)
+
+
+def _vec(d, key, p, n=3, required=True):
+    if key not in d:
+        if required:
+            raise InputError(f"missing {key!r} (expected {n} numbers)", p)
+        return None
+    v = d[key]
+    if not (isinstance(v, list) and len(v) == n and all(isinstance(x, (int, float)) for x in v)):
+        raise InputError(f"{key!r} must be a list of {n} numbers, got {v!r}", p)
+    return tuple(float(x) for x in v)
+
+
+def _check(data, p):
+    cam = data.get("camera")
+    if not isinstance(cam, dict):
+        raise InputError("missing [camera] table", p)
+    if cam.get("framing", "fit") == "fit":
+        _vec(cam, "direction", p)
+    else:
+        _vec(cam, "origin", p)
+        _vec(cam, "target", p)
+    for i, light in enumerate(data.get("light", [])):
+        _vec(light, "position", p)
+        _vec(light, "radiance", p)
+        _vec(light, "size", p, n=2)
+        _vec(light, "target", p, required=False)
+    if "backdrop" in data:
+        for k, n in (("position", 3), ("size", 2), ("albedo", 3)):
+            _vec(data["backdrop"], k, p, n=n)
+    if "ambient" in data:
+        _vec(data["ambient"], "radiance", p)
+    filt = data.get("render", {}).get("filter", "gaussian")
+    if filt not in ("box", "gaussian"):
+        raise InputError(f"render.filter must be 'box' or 'gaussian', got {filt!r}", p)
+
+
+def fit_camera(spec: SceneSpec, bounds: np.ndarray, aspect: float = 1.0) -> Camera:
+    """The scene's camera; ``framing = "fit"`` frames ``bounds`` ((2, 3): min, max).
+
+    The camera looks along ``direction`` at the centre of the bounds, from the distance
+    at which the bounds' projected extent times ``margin`` fills the vertical fov (or the
+    horizontal one, ``fov * aspect``, if the face is wider than the frame).
+    """
+    cam = spec.data["camera"]
+    fov = float(cam.get("fov", 28.0))
+    up = np.asarray(cam.get("up", [0.0, 0.0, 1.0]), float)
+    if cam.get("framing", "fit") != "fit":
+        return Camera(tuple(cam["origin"]), tuple(cam["target"]), tuple(up), fov)
+    d = np.asarray(cam["direction"], float)
+    d /= np.linalg.norm(d)
+    right = np.cross(d, up)
+    right /= np.linalg.norm(right)
+    up2 = np.cross(right, d)
+    lo, hi = np.asarray(bounds, float)
+    c = (lo + hi) / 2
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]) - c
+    hw = np.abs(corners @ right).max()
+    hh = np.abs(corners @ up2).max()
+    front = -(corners @ d).min()
+    margin = float(cam.get("margin", 1.15))
+    t = math.tan(math.radians(fov) / 2)
+    dist = max(hh, hw / aspect) * margin / t + front
+    return Camera(tuple(c - d * dist), tuple(c), tuple(up2), fov)
+
+
+def _look_at(origin, target, up):
+    import mitsuba as mi
+
+    return mi.ScalarTransform4f().look_at(origin=list(map(float, origin)), target=list(map(float, target)),
+                                          up=list(map(float, up)))
+
+
+def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: int, height: int, spp: int,
+                     rfilter: str = "box", max_depth: int | None = None) -> dict:
+    """The ``mi.load_dict`` dict of one look with the face and eyes in it.
+
+    Parameters
+    ----------
+    spec : SceneSpec
+    face : mi.Mesh
+        The face mesh (:class:`~facerender.render.mesh.FaceMesh`'s ``mesh``), its BSDF set.
+    eyes : iterable of EyeGlobe
+        Spheres; each gets the eye material, its pole turned to look along -y.
+    camera : Camera
+    width, height, spp : int
+    rfilter : {"box", "gaussian"}
+        Box + a fixed seed renders bit-identically run to run.
+    """
+    import mitsuba as mi
+
+    from .materials import diffuse_bsdf, eye_bsdf
+
+    data = spec.data
+    depth = int(max_depth or spec.render.get("max_depth", 6))
+    d = {
+        "type": "scene",
+        "integrator": {"type": "path", "max_depth": depth, "hide_emitters": False},
+        "sensor": {
+            "type": "perspective", "fov": float(camera.fov), "fov_axis": "y",
+            "near_clip": 0.01, "far_clip": 100.0,
+            "to_world": _look_at(camera.origin, camera.target, camera.up),
+            "film": {"type": "hdrfilm", "width": int(width), "height": int(height), "pixel_format": "rgba",
+                     "component_format": "float32", "rfilter": {"type": rfilter}},
+            "sampler": {"type": "independent", "sample_count": int(spp)},
+        },
+        "face": face,
+    }
+    iris = data.get("eyes", {}).get("iris")
+    eye_mat = eye_bsdf(iris) if iris else eye_bsdf()
+    for eye in eyes:
+        c = np.asarray(eye.center, float)
+        to_world = _look_at(c, c + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale(float(eye.radius))
+        d[f"eye_{eye.name}"] = {"type": "sphere", "to_world": to_world, "bsdf": eye_mat}
+    if "ambient" in data:
+        d["ambient"] = {"type": "constant", "radiance": {"type": "rgb", "value": list(data["ambient"]["radiance"])}}
+    target_default = tuple(camera.target)
+    for i, light in enumerate(data.get("light", [])):
+        w, h = light["size"]
+        tw = _look_at(light["position"], light.get("target", target_default), [0.0, 0.0, 1.0]) @ \
+            mi.ScalarTransform4f().scale([w / 2, h / 2, 1.0])
+        d[f"light_{light.get('name', i)}"] = {
+            "type": "rectangle", "to_world": tw,
+            "emitter": {"type": "area", "radiance": {"type": "rgb", "value": list(light["radiance"])}},
+        }
+    if "backdrop" in data:
+        b = data["backdrop"]
+        w, h = b["size"]
+        pos = np.asarray(b["position"], float)
+        tw = _look_at(pos, pos + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale([w / 2, h / 2, 1.0])
+        d["backdrop"] = {"type": "rectangle", "to_world": tw, "bsdf": diffuse_bsdf(b["albedo"])}
+    return d
