@@ -1,0 +1,186 @@
+"""Action Unit files (.au), Appendix A.2.1 and A.2.2.
+
+The A.2.1 grammar has a five-line head::
+
+    name                  the AU number (integer; "AU<name>" is the AU's name)
+    r g b                 zipper colour (3 floats)
+    symmetry              OFF = 0, ON = 1, MEDIAL = 2
+    zipmax                the longest a zipper may be pulled (float)
+    num_aff               number of affectors on each side (integer)
+
+The files Appendix A.2.2 prints (and that we ship in data/rig/) have a four-line head,
+``1`` / ``r g b`` / ``zipmax`` / ``num_aff``: the "1" is a placeholder for the AU number
+("Fill in the Action Unit number") and there is no symmetry line. Both are read; the
+full five-line head is written. For a four-line head the AU name comes from the file
+name (``au12.au`` -> ``AU12``) and the symmetry is OFF, as section 5.3 sets it for AU2.
+
+Then, for each side (left first; one side only for MEDIAL)::
+
+    origin                3 floats
+    zipper                3 floats (the moving end of the strip)
+    label                 one word
+    loc.x loc.y           label position (2 floats, screen VDC)
+    then num_aff affectors:
+        lmin lmax         active range of the zipper length (2 floats)
+        num_mus           number of muscles (integer)
+        mus_file          num_mus muscle file names
+
+Muscle file names resolve against the folder of the .au file, a leading ``data/``
+dropped (:func:`facerender.files.tokens.resolve_reference`).
+
+Which head a file has is decided by its shape. In the four-line head the value after
+``num_aff`` starts a line of three (the origin vector); in the five-line head the three
+values after the colour (symmetry, zipmax, num_aff) stand alone on their lines before the
+origin's line of three. When the line layout is neither (everything on one line, or one
+value a line), the 13th value decides: a number (the zipper vector's z) means the
+five-line head, a word (the left label) the four-line one.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from ..errors import InputError
+from ..muscles.model import ActionUnit, Affector, Symmetry, Zipper
+from .mus import THESIS_GRID, format_mus, parse_mus
+from .tokens import Tokens, format_float, resolve_reference
+
+__all__ = ["read_au", "write_au", "format_au"]
+
+
+def _is_float(word: str | None) -> bool:
+    try:
+        float(word)
+        return True
+    except (TypeError, ValueError):
+        return False
+
+
+def _five_line_head(tok: Tokens) -> bool:
+    lines = [item[1] if item else None for item in (tok.peek(i) for i in range(10))]
+    if None not in lines:
+        # Four-line head: tokens 6, 7, 8 (0-based) are the origin, on one line.
+        if lines[4] != lines[5] != lines[6] and lines[6] == lines[7] == lines[8]:
+            return False
+        # Five-line head: symmetry, zipmax, num_aff alone on their lines, then the origin.
+        if lines[4] != lines[5] != lines[6] != lines[7] and lines[7] == lines[8] == lines[9]:
+            return True
+    nth = tok.peek(12)
+    return nth is not None and _is_float(nth[0])
+
+
+def _name_from_file(path: Path) -> str:
+    m = re.fullmatch(r"au(\d+)", path.stem, flags=re.IGNORECASE)
+    return f"AU{int(m.group(1))}" if m else path.stem
+
+
+def read_au(path: str | Path, grid: tuple[int, int] = THESIS_GRID) -> ActionUnit:
+    """Read an Action Unit file and every muscle file it names.
+
+    Parameters
+    ----------
+    path : str or Path
+    grid : (rows, cols)
+        The control grid the muscles' indices must lie in (the mask's shape).
+
+    Returns
+    -------
+    ActionUnit
+
+    Raises
+    ------
+    InputError
+        ``FILE:LINE: what was expected``: a value that is not a number, a wrong count,
+        a missing muscle file (reported at the line naming it), a bad muscle file
+        (reported in that file).
+    """
+    path = Path(path)
+    tok = Tokens(path, "AU file")
+    cache: dict[Path, object] = {}
+    if _five_line_head(tok):
+        word, line = tok.word("the AU number")
+        name = f"AU{int(word)}" if word.isdigit() else word
+        color = tok.vector("the zipper colour")
+        symmetry = Symmetry(tok.int("symmetry (OFF = 0, ON = 1, MEDIAL = 2)", 0, 2))
+    else:
+        tok.word("the AU number placeholder")
+        name = _name_from_file(path)
+        color = tok.vector("the zipper colour")
+        symmetry = Symmetry.OFF
+    line = tok.line()
+    zipmax = tok.float("zipmax")
+    if not zipmax > 0:
+        raise tok.error(f"expected a positive zipmax, got {zipmax}", line)
+    num_aff = tok.int("the number of affectors", 1)
+    zippers = []
+    for side in range(1 if symmetry == Symmetry.MEDIAL else 2):
+        zippers.append(_read_side(tok, path, side, zipmax, num_aff, grid, cache))
+    tok.expect_end("AU file (the right side is complete)" if len(zippers) == 2 else "AU file")
+    return ActionUnit(name, color, zipmax, symmetry, tuple(zippers))
+
+
+def _read_side(tok, path, side, zipmax, num_aff, grid, cache) -> Zipper:
+    where = ("left", "right")[side]
+    origin = tok.vector(f"the {where} origin")
+    point = tok.vector(f"the {where} zipper vector")
+    label = tok.text(f"the {where} label")
+    label_pos = tok.vector(f"the {where} label position", 2)
+    affectors = []
+    for a in range(num_aff):
+        what = f"{where} affector {a + 1} of {num_aff}"
+        line = tok.line()
+        lmin = tok.float(f"lmin of the {what}")
+        lmax = tok.float(f"lmax of the {what}")
+        if not 0.0 <= lmin <= lmax <= zipmax:
+            raise tok.error(f"expected 0 <= lmin <= lmax <= zipmax ({zipmax}) for the {what}, got {lmin} {lmax}", line)
+        num_mus = tok.int(f"the number of muscles of the {what}", 1)
+        files, muscles = [], []
+        for m in range(num_mus):
+            if tok.at_end():
+                raise tok.error(f"expected {num_mus} muscle files for the {what}, found {m}")
+            ref, line = tok.word("a muscle file")
+            if _is_float(ref):
+                raise tok.error(f"expected {num_mus} muscle files for the {what}, found {m} (then {ref!r})", line)
+            target = resolve_reference(path.parent, ref)
+            if target not in cache:
+                if not target.is_file():
+                    raise InputError(f"muscle file not found: {target} (named {ref!r})", path, line)
+                cache[target] = parse_mus(Tokens(target, "muscle file"), grid)
+            files.append(ref)
+            muscles.append(cache[target])
+        affectors.append(Affector(lmin, lmax, tuple(muscles), tuple(files)))
+    return Zipper(origin, point, label, label_pos, tuple(affectors))
+
+
+def format_au(au: ActionUnit) -> str:
+    """The text of a .au file for ``au``, with the full five-line head of A.2.1."""
+    f = format_float
+    name = str(au.number) if au.number is not None and au.name == f"AU{au.number}" else au.name
+    lines = [name, " ".join(f(x) for x in au.color), str(int(au.symmetry)), f(au.zipmax),
+             str(len(au.zippers[0].affectors))]
+    for zipper in au.zippers:
+        lines += ["", " ".join(f(x) for x in zipper.origin), " ".join(f(x) for x in zipper.point),
+                  zipper.label, " ".join(f(x) for x in zipper.label_pos), ""]
+        for aff in zipper.affectors:
+            lines += [f"{f(aff.lmin)} {f(aff.lmax)}", str(len(aff.muscles)), *aff.files]
+    return "\n".join(lines) + "\n"
+
+
+def write_au(path: str | Path, au: ActionUnit, muscles: bool = True) -> None:
+    """Write ``au`` to ``path`` (five-line head); with ``muscles``, also write each muscle
+    file it names, where :func:`read_au` will look for it (beside ``path``, a leading
+    ``data/`` dropped). :func:`read_au` then reads back an equal ActionUnit."""
+    path = Path(path)
+    if muscles:
+        written: dict[Path, object] = {}
+        for zipper in au.zippers:
+            for aff in zipper.affectors:
+                for ref, mus in zip(aff.files, aff.muscles):
+                    target = resolve_reference(path.parent, ref)
+                    if written.setdefault(target, mus) != mus:
+                        raise ValueError(f"{au.name}: two different muscles would be written to {target}")
+        for target, mus in written.items():
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_text(format_mus(mus), encoding="utf-8")
+    path.write_text(format_au(au), encoding="utf-8")

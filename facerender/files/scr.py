@@ -1,0 +1,122 @@
+"""Script files (.scr), Appendix A.2.1::
+
+    num_scenes            number of scenes (integer)
+    then for each scene:
+        num_frames        frames the scene lasts (integer, >= 1)
+        num_moves         moves in this scene (integer, >= 0; 0 holds the face)
+        then for each move:
+            side          0 = left, 1 = right (integer; MEDIAL AUs: 0)
+            AU            the AU's name, e.g. AU2 (a bare number 2 means AU2)
+            xstart        zipper length before the move (float)
+            displacement  total change of length (float)
+
+Values may stand one a line, exactly as A.2.1 lays them out, or several a line; ``#``
+starts a comment. A script is checked against a rig's AUs (by default the bundled
+rig's): an unknown AU, a side the AU lacks, or a length outside [0, zipmax] stops with
+``FILE:LINE: ...``. The curve the moves follow is :mod:`facerender.motion`'s.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import InputError
+from ..motion import LENGTH_ATOL, Move, Scene, Script, _scene_moves
+from ..muscles.model import Rig
+from .tokens import Tokens, format_float
+
+__all__ = ["read_script", "write_script", "format_script"]
+
+
+class _Units:
+    """The AUs of a rig without its mask: enough to check a script."""
+
+    def __init__(self, action_units):
+        self.action_units = tuple(action_units)
+
+    action_unit = Rig.action_unit
+    au_names = Rig.au_names
+
+
+def _default_units() -> _Units:
+    from ..paths import default_rig
+    from .au import read_au
+    from .names import read_names
+
+    return _Units(read_au(p) for p in read_names(default_rig()).au_paths())
+
+
+def read_script(path: str | Path, rig=None) -> Script:
+    """Read a script and check it against ``rig`` (default: the bundled rig's AUs).
+
+    Returns
+    -------
+    facerender.motion.Script
+
+    Raises
+    ------
+    InputError
+        ``FILE:LINE: ...``: a wrong count, a value that is not a number,
+        ``unknown AU 'AU7' in script``, a side the AU lacks, a length outside
+        [0, zipmax], a zipper moved twice in one scene.
+    """
+    path = Path(path)
+    tok = Tokens(path, "script")
+    units = rig if rig is not None else _default_units()
+    num_scenes = tok.int("the number of scenes", 1)
+    scenes = []
+    for s in range(num_scenes):
+        if tok.at_end():
+            raise tok.error(f"expected {num_scenes} scenes, found {s}")
+        scene_line = tok.line()
+        num_frames = tok.int(f"the number of frames of scene {s + 1}", 1)
+        num_moves = tok.int(f"the number of moves of scene {s + 1}", 0)
+        moves = []
+        for m in range(num_moves):
+            what = f"move {m + 1} of scene {s + 1}"
+            if tok.at_end():
+                raise tok.error(f"expected {num_moves} moves in scene {s + 1}, found {m}")
+            side_line = tok.line()
+            side = tok.int(f"the side of {what} (0 = left, 1 = right)", 0, 1)
+            name, name_line = tok.word(f"the AU of {what}")
+            if name.isdigit():
+                name = f"AU{int(name)}"
+            try:
+                au = units.action_unit(name)
+            except InputError:
+                raise InputError(f"unknown AU {name!r} in script; the rig has {', '.join(units.au_names())}",
+                                 path, name_line) from None
+            if side not in au.sides:
+                raise InputError(f"{au.name} is MEDIAL and has only side 0, got side {side}", path, side_line)
+            x_line = tok.line()
+            xstart = tok.float(f"xstart of {what}")
+            displacement = tok.float(f"the displacement of {what}")
+            for label, z in (("xstart", xstart), ("xstart + displacement", xstart + displacement)):
+                if not -LENGTH_ATOL <= z <= au.zipmax + LENGTH_ATOL:
+                    raise InputError(f"{what}: {label} = {z:g} outside {au.name}'s [0, {au.zipmax:g}]", path, x_line)
+            moves.append(Move(side, au.name, xstart, displacement))
+        scene = Scene(num_frames, tuple(moves))
+        try:
+            _scene_moves(scene, units)
+        except InputError as exc:
+            raise InputError(f"scene {s + 1}: {exc.message}", path, scene_line) from None
+        scenes.append(scene)
+    if not tok.at_end():
+        raise tok.error(f"expected {num_scenes} scenes, found more: {tok.peek()[0]!r}")
+    return Script(tuple(scenes), path)
+
+
+def format_script(script: Script) -> str:
+    """The text of a .scr file: A.2.1's order, a move a line, comments saying what is what."""
+    f = format_float
+    lines = [f"# facerender script: {len(script.scenes)} scenes, {script.num_frames} frames with frame 0",
+             f"{len(script.scenes)}  # num_scenes"]
+    for i, scene in enumerate(script.scenes, start=1):
+        lines += [f"# scene {i}", f"{scene.num_frames}  # num_frames", f"{len(scene.moves)}  # num_moves"]
+        lines += [f"{m.side} {m.au} {f(m.xstart)} {f(m.displacement)}" for m in scene.moves]
+    return "\n".join(lines) + "\n"
+
+
+def write_script(path: str | Path, script: Script) -> None:
+    """Write ``script``; :func:`read_script` reads back an equal Script."""
+    Path(path).write_text(format_script(script), encoding="utf-8")

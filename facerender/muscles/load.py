@@ -1,0 +1,42 @@
+"""Loading a rig: the name file, its mask and its Action Units."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .model import Rig
+
+__all__ = ["load_rig"]
+
+
+def load_rig(namefile: str | Path | None = None) -> Rig:
+    """The rig a name file lists: its .spl mask and its .au files (with their muscles).
+
+    Parameters
+    ----------
+    namefile : str or Path, optional
+        A ``.file``; by default :func:`facerender.paths.default_rig` (the default mask and
+        the thesis' AU1, AU2, AU4, AU12). Every command uses this unless given ``--rig``.
+
+    Raises
+    ------
+    InputError
+        ``FILE:LINE: ...`` from whichever file is bad; nothing is half-loaded.
+    """
+    # Imported here: facerender.files imports this package's model.
+    from ..files.au import read_au
+    from ..files.names import read_names
+    from ..files.spl import read_spl
+    from ..errors import InputError
+    from ..paths import default_rig
+
+    path = Path(namefile) if namefile is not None else default_rig()
+    names = read_names(path)
+    mask = read_spl(names.patch_path())
+    action_units = [read_au(p, grid=tuple(mask.shape)) for p in names.au_paths()]
+    seen: dict[str, Path] = {}
+    for p, au in zip(names.au_paths(), action_units):
+        if au.name in seen:
+            raise InputError(f"{au.name} is defined twice, in {seen[au.name]} and {p}", path)
+        seen[au.name] = p
+    return Rig(mask, tuple(action_units), path)
