@@ -55,8 +55,8 @@ _X_LEFT = np.array(
 )
 # Surface z of each row (the face's horizontals), mask units.
 _Z_ROW = np.array([0.78, 0.55, 0.34, 0.16, 0.04, -0.19, -0.36, -0.52, -0.66, -0.80, -0.94, -1.20])
-# Frontal profile depth (at x = 0) of each row: forehead, brow ridge, nose root, tip, lips, chin.
-_Y_PROFILE = np.array([0.06, -0.05, -0.10, -0.12, -0.11, -0.17, -0.26, -0.30, -0.19, -0.15, -0.14, -0.11])
+# Depth (at x = 0) of each row without the nose: forehead, brow ridge, cheeks, lips, chin.
+_Y_PROFILE = np.array([0.12, -0.01, -0.08, -0.11, -0.09, -0.08, -0.09, -0.10, -0.12, -0.15, -0.14, -0.10])
 # How far back the face turns toward its sides, per row (y gained at |x| = 0.76).
 _Y_SIDE = np.array([0.40, 0.42, 0.44, 0.45, 0.46, 0.44, 0.42, 0.42, 0.44, 0.48, 0.52, 0.56])
 
@@ -66,15 +66,13 @@ def _feature_depth(r: int, c: int, x: float) -> float:
     left = c >= COLS // 2
     k = c if left else COLS - 1 - c  # the mirrored left-side column, 8..15
     d = 0.0
-    # Nose: the columns beside the midline come forward from the root down to the tip.
-    nose = {4: 0.00, 5: -0.02, 6: -0.06, 7: -0.08, 8: -0.02}
-    if r in nose and k == 8:
-        d += nose[r]
-    if r in (6, 7) and k == 9:
-        d += -0.04  # nostril wings
+    # Nose: the columns beside the midline come forward from the root down to the tip;
+    # the next columns out make its sides and the nostril wings.
+    nose = {8: {4: -0.02, 5: -0.10, 6: -0.19, 7: -0.25, 8: -0.07}, 9: {5: -0.02, 6: -0.05, 7: -0.08, 8: -0.02}}
+    d += nose.get(k, {}).get(r, 0.0)
     # Eye sockets: the openings sit back from the brow and the cheek.
     if r in (4, 5) and k in (9, 10, 11, 12):
-        d += {9: 0.05, 10: 0.07, 11: 0.07, 12: 0.05}[k] * (0.8 if r == 4 else 1.0)
+        d += {9: 0.05, 10: 0.08, 11: 0.08, 12: 0.05}[k] * (0.8 if r == 4 else 1.0)
     # Cheekbones.
     if r in (6, 7) and k in (11, 12, 13):
         d += -0.05
@@ -96,7 +94,7 @@ def _targets() -> np.ndarray:
         for c in range(COLS):
             k = c if c >= COLS // 2 else COLS - 1 - c
             x = _X_LEFT[r, k - COLS // 2] * (1 if c >= COLS // 2 else -1)
-            s = (abs(x) / 0.76) ** 2.2
+            s = (abs(x) / 0.76) ** 2.0
             y = _Y_PROFILE[r] + _Y_SIDE[r] * s + _feature_depth(r, c, x)
             T[r, c] = (x, y, _Z_ROW[r])
     return T
@@ -136,8 +134,8 @@ def _holes(u_knots, v_knots) -> tuple:
     shapes = {
         # the eyes between rows 4 and 5, over columns 9..12 (and 3..6); the inner corner
         # (toward the nose) a little lower than the outer
-        "eye_l": _almond((4.45, 10.6), 1.15, 0.42, droop=-0.06),
-        "eye_r": _almond((4.45, 4.4), 1.15, 0.42, droop=0.06),
+        "eye_l": _almond((4.5, 10.6), 1.1, 0.3, droop=-0.05, pinch=0.7),
+        "eye_r": _almond((4.5, 4.4), 1.1, 0.3, droop=0.05, pinch=0.7),
         "nostril_l": _almond((7.55, 8.45), 0.30, 0.22, n=8, pinch=0.2),
         "nostril_r": _almond((7.55, 6.55), 0.30, 0.22, n=8, pinch=0.2),
         # the mouth between rows 9 and 10, its corners next to columns 4 and 11
@@ -149,7 +147,7 @@ def _holes(u_knots, v_knots) -> tuple:
     return tuple(holes)
 
 
-def seat_eyes(patch: SplinePatch, depth_clearance: float = 0.006, margin: float = 1.12) -> tuple:
+def seat_eyes(patch: SplinePatch, depth_clearance: float = 0.006, margin: float = 0.9) -> tuple:
     """Eye globes seated behind the eye openings of ``patch``.
 
     Each globe is centred (in x and z) on its opening's rim, sized to ``margin`` times the
@@ -175,7 +173,7 @@ def seat_eyes(patch: SplinePatch, depth_clearance: float = 0.006, margin: float 
         rho = np.hypot(rim[:, 0] - cx, rim[:, 2] - cz)
         radius = margin * rho.max()
         # rim point at distance rho from the axis must be radius + clearance from centre
-        cy = np.min(rim[:, 1] + np.sqrt(np.maximum((radius + depth_clearance) ** 2 - rho**2, 0.0)))
+        cy = np.max(rim[:, 1] + np.sqrt(np.maximum((radius + depth_clearance) ** 2 - rho**2, 0.0)))
         eyes.append(EyeGlobe(hole.name, np.array([cx, cy, cz]), float(radius)))
     return tuple(eyes)
 
