@@ -101,24 +101,23 @@ def read_header(path) -> dict:
 
 
 def read_exr(path) -> tuple[np.ndarray, dict, dict]:
-    """(rgba (H, W, 4) float32, header dict, layers {name: (H, W, k)})."""
+    """(rgba (H, W, 4) float32, header dict, layers {name: (H, W, k) float32})."""
     import OpenEXR
 
-    with OpenEXR.File(str(path), separate_channels=False) as f:
+    with OpenEXR.File(str(path), separate_channels=True) as f:
         h = f.header()
         header = {k: h[k] for k in h}
-        chans = {k: c.pixels for k, c in f.channels().items()}
-    rgba = chans.pop("RGBA")
-    layers: dict[str, list] = {}
-    for name in sorted(chans):
-        base = name.split(".", 1)[0]
-        layers.setdefault(base, []).append((name, chans[name]))
-    out = {}
-    for base, items in layers.items():
-        order = _LAYER_CHANNELS.get(base)
-        items.sort(key=lambda it: order.index(it[0].split(".", 1)[1]) if order else it[0])
-        out[base] = np.stack([a if a.ndim == 2 else a[..., 0] for _, a in items], axis=-1)
-    return np.asarray(rgba, np.float32), header, out
+        chans = {k: np.asarray(c.pixels, np.float32) for k, c in f.channels().items()}
+    rgba = np.stack([chans.pop(c) for c in "RGBA"], axis=-1)
+    groups: dict[str, list] = {}
+    for name in chans:
+        base, _, ch = name.rpartition(".")
+        groups.setdefault(base, []).append(ch)
+    layers = {}
+    for base, chs in groups.items():
+        order = _LAYER_CHANNELS.get(base, tuple(sorted(chs)))
+        layers[base] = np.stack([chans[f"{base}.{c}"] for c in order if c in chs], axis=-1)
+    return rgba, header, layers
 
 
 def is_complete(path, settings_hash: str) -> bool:

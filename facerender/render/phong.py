@@ -132,7 +132,7 @@ def _make_class():
         return _classes[variant]
 
     def _get(props, name, default):
-        return props[name] if props.has_property(name) else default
+        return props[name] if name in props else default
 
     class PhongBSDF(mi.BSDF):
         """Normalised modified Phong; see the module docstring."""

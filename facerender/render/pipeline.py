@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import sys
 import threading
 import time
@@ -429,7 +428,7 @@ def render_sequence(script, out, *, rig=None, settings: RenderSettings | None = 
         raise InputError("script not found", script)
     load_scene(settings.scene)  # a bad --scene fails before any work
     rig = _load_rig(rig)
-    poses = frame_lengths(read_script(script), rig)
+    poses = frame_lengths(read_script(script, rig), rig)
     return render_frames(rig, poses, out, settings=settings, frames=frames, fmt=fmt, resume=resume,
                          previews=previews, progress=progress, on_frame=on_frame, script=str(script),
                          script_text=script.read_text(encoding="utf-8", errors="replace"))
@@ -474,9 +473,7 @@ def render_frames(rig, poses, out, *, settings: RenderSettings | None = None, fr
             t0 = time.perf_counter()
             pos, nrm = skin.evaluate(rig.control_points(poses[k]))
             t1 = time.perf_counter()
-            tmp = path.with_name(f".{path.stem}.partial{path.suffix}")
-            write_mesh(tmp, pos, nrm, skin.uv, skin.faces)
-            os.replace(tmp, path)
+            write_mesh(path, pos, nrm, skin.uv, skin.faces)  # atomic (temp file, rename)
             tm["shape"].append(t1 - t0)
             tm["write"].append(time.perf_counter() - t1)
             result.rendered.append(k)

@@ -16,9 +16,18 @@ import numpy as np
 __all__ = ["to_srgb8", "write_png", "contact_sheet", "write_mp4"]
 
 
+def _colour():
+    import warnings
+
+    with warnings.catch_warnings():  # "Matplotlib related API features are not available"
+        warnings.simplefilter("ignore")
+        import colour
+    return colour
+
+
 def to_srgb8(rgba: np.ndarray) -> np.ndarray:
     """(H, W, 3) uint8 sRGB from scene-linear (H, W, 3 or 4) float."""
-    import colour
+    colour = _colour()
 
     rgb = np.asarray(rgba, np.float64)[..., :3]  # Mitsuba's RGB is already over black
     enc = colour.cctf_encoding(np.clip(np.nan_to_num(rgb, nan=0.0, posinf=1.0), 0.0, 1.0), function="sRGB")

@@ -1,0 +1,203 @@
+"""The render pipeline: a face in frame, EXR metadata, bit-identical reruns, resume.
+
+Renders are tiny (32-48 pixels, 2-4 spp) on the stand-in rig (tests/render_standin.py:
+the real default mask, one fake AU), so the file stays well under a minute.
+"""
+
+import os
+import time
+
+import numpy as np
+import pytest
+
+import facerender.render  # noqa: F401  (configure_llvm before mitsuba)
+from facerender.errors import InputError
+from facerender.render.exr import read_exr, read_header, REC709_CHROMATICITIES, temp_path
+from facerender.render.pipeline import (FaceRenderer, RenderSettings, parse_frames, parse_res, render_frames,
+                                        render_still)
+from render_standin import ZIPMAX, poses, standin
+from tolerances import MIN_FACE_RADIANCE
+
+pytestmark = pytest.mark.slow
+
+TINY = dict(width=40, height=40, spp=4, seed=7, rfilter="box")
+
+OPEN_SCENE = """
+name = "open"
+[camera]
+framing = "fit"
+direction = [0.0, 1.0, 0.0]
+fov = 30.0
+margin = 1.1
+[[light]]
+name = "key"
+position = [1.5, -2.5, 2.5]
+size = [3.0, 3.0]
+radiance = [3.0, 3.0, 3.0]
+"""
+
+
+@pytest.fixture(scope="module")
+def rig_skin():
+    from facerender.render.variant import select_variant
+
+    select_variant(quiet=True)
+    return standin()
+
+
+@pytest.fixture()
+def open_scene(tmp_path):
+    p = tmp_path / "open.toml"
+    p.write_text(OPEN_SCENE)
+    return str(p)
+
+
+class TestFraming:
+    def test_face_in_frame_and_lit(self, rig_skin, open_scene):
+        rig, skin = rig_skin
+        r = FaceRenderer(rig, RenderSettings(scene=open_scene, **TINY), skin=skin, quiet=True)
+        rgba, _ = r.render_pose(poses()[2])
+        alpha = rgba[..., 3]
+        assert np.isfinite(rgba).all()
+        assert (alpha > 0.5).mean() > 0.25, "the face should fill a good part of the frame"
+        border = np.concatenate([alpha[0], alpha[-1], alpha[:, 0], alpha[:, -1]])
+        assert border.max() < 0.5, "the face is cut off by the frame"
+        face = rgba[alpha > 0.99][:, :3]
+        assert face.mean() > MIN_FACE_RADIANCE
+
+    @pytest.mark.parametrize("scene", ["studio", "facs"])
+    def test_bundled_looks_render(self, rig_skin, scene):
+        rig, skin = rig_skin
+        r = FaceRenderer(rig, RenderSettings(scene=scene, **TINY), skin=skin, quiet=True)
+        rgba, _ = r.render_pose(poses()[1])
+        h, w = rgba.shape[:2]
+        centre = rgba[h // 3: 2 * h // 3, w // 3: 2 * w // 3, :3]
+        assert np.isfinite(rgba).all() and centre.mean() > MIN_FACE_RADIANCE
+
+    def test_pose_moves_the_mesh_in_place(self, rig_skin, open_scene):
+        rig, skin = rig_skin
+        r = FaceRenderer(rig, RenderSettings(scene=open_scene, **TINY), skin=skin, quiet=True)
+        a, _ = r.render_pose(poses()[0])
+        b, _ = r.render_pose(poses()[-1])
+        c, _ = r.render_pose(poses()[0])
+        assert not np.array_equal(a, b)
+        assert np.array_equal(a, c), "same pose, same scene, same seed: same pixels"
+
+
+class TestStill:
+    def test_bit_identical_across_renderers(self, rig_skin, tmp_path):
+        import facerender.render.pipeline as pl
+
+        rig, _ = rig_skin
+        pose = {("AU99", 0): 0.1}
+        a = render_still(rig, pose, tmp_path / "a.exr", res=(32, 32), spp=4, seed=3)
+        pl._still_cache.clear()
+        b = render_still(rig, pose, tmp_path / "b.png", res=(32, 32), spp=4, seed=3)
+        assert np.array_equal(a, b)
+        assert (tmp_path / "b.png").stat().st_size > 0
+        rgba, header, _ = read_exr(tmp_path / "a.exr")
+        assert np.array_equal(rgba, a)
+        assert header["zipper.AU99.0"] == pytest.approx(0.1)
+
+    def test_camera_override(self, rig_skin):
+        rig, _ = rig_skin
+        pose = {}
+        a = render_still(rig, pose, res=(32, 32), spp=2)
+        b = render_still(rig, pose, res=(32, 32), spp=2, camera=((2.0, -5.0, 0.0), (0, 0, -0.2), (0, 0, 1), 25.0))
+        c = render_still(rig, pose, res=(32, 32), spp=2)
+        assert not np.array_equal(a, b)
+        assert np.array_equal(a, c), "dropping the override goes back to the scene's framing"
+
+    def test_bad_pose_and_path(self, rig_skin, tmp_path):
+        rig, _ = rig_skin
+        with pytest.raises(InputError):
+            render_still(rig, {("AU99", 0): 5.0}, res=(16, 16), spp=1)
+        with pytest.raises(InputError, match=".exr or .png"):
+            render_still(rig, {}, tmp_path / "x.jpg", res=(16, 16), spp=1)
+
+
+class TestSequence:
+    def test_exr_headers_layers_previews(self, rig_skin, tmp_path):
+        rig, skin = rig_skin
+        s = RenderSettings(scene="facs", aovs=("depth", "normal", "albedo"), aov_spp=1, **TINY)
+        res = render_frames(rig, poses(3), tmp_path, settings=s, skin=skin, script="t.scr", progress=False)
+        assert res.rendered == [0, 1, 2]
+        rgba, h, layers = read_exr(tmp_path / "frame_0002.exr")
+        assert rgba.shape == (40, 40, 4) and rgba.dtype == np.float32
+        assert h["frame"] == 2 and h["script"] == "t.scr"
+        assert h["zipper.AU99.0"] == pytest.approx(ZIPMAX) and h["zipper.AU99.1"] == 0.0
+        assert h["variant"] == res.variant and h["spp"] == 4 and h["seed"] == 7
+        assert np.allclose(h["chromaticities"], REC709_CHROMATICITIES)
+        assert len(h["settingsHash"]) == 16
+        assert layers["depth"].shape == (40, 40, 1) and layers["normal"].shape == (40, 40, 3)
+        assert layers["albedo"].shape == (40, 40, 3) and layers["depth"].max() > 0
+        for name in ("preview/frame_0000.png", "preview/frame_0002.png", "contact_sheet.png", "preview.mp4"):
+            assert (tmp_path / name).stat().st_size > 0, name
+
+    def test_rerun_is_bit_identical(self, rig_skin, tmp_path):
+        rig, skin = rig_skin
+        s = RenderSettings(scene="studio", **TINY)
+        for d in ("a", "b"):
+            render_frames(rig, poses(2), tmp_path / d, settings=s, skin=skin, previews=False, progress=False)
+        for k in (0, 1):
+            a, _, _ = read_exr(tmp_path / "a" / f"frame_{k:04d}.exr")
+            b, _, _ = read_exr(tmp_path / "b" / f"frame_{k:04d}.exr")
+            assert np.array_equal(a, b)
+
+    def test_interrupted_then_resumed(self, rig_skin, tmp_path):
+        rig, skin = rig_skin
+        s = RenderSettings(scene="facs", **TINY)
+        seq = poses(5)
+
+        def crash_after_1(k):
+            if k == 1:
+                raise KeyboardInterrupt
+
+        with pytest.raises(KeyboardInterrupt):
+            render_frames(rig, seq, tmp_path, settings=s, skin=skin, previews=False, progress=False,
+                          on_frame=crash_after_1)
+        done = sorted(p.name for p in tmp_path.iterdir())
+        assert done == ["frame_0000.exr", "frame_0001.exr"], done  # whole frames only, no temp files
+        for name in done:
+            read_exr(tmp_path / name)
+        # What a kill mid-write leaves: a temp file, and (say, a foreign tool) a truncated frame.
+        temp_path(tmp_path / "frame_0002.exr").write_bytes(b"\x76\x2f\x31\x01half")
+        (tmp_path / "frame_0003.exr").write_bytes(b"\x76\x2f\x31\x01")
+        before = {n: os.stat(tmp_path / n).st_mtime_ns for n in done}
+        time.sleep(0.01)
+        res = render_frames(rig, seq, tmp_path, settings=s, skin=skin, previews=False, progress=False, resume=True)
+        assert res.skipped == [0, 1] and res.rendered == [2, 3, 4]
+        assert {n: os.stat(tmp_path / n).st_mtime_ns for n in done} == before
+        assert sorted(p.name for p in tmp_path.iterdir()) == [f"frame_{k:04d}.exr" for k in range(5)]
+        # Other settings: nothing is complete "for the same settings", all frames again.
+        res = render_frames(rig, seq, tmp_path, settings=RenderSettings(scene="facs", **{**TINY, "spp": 2}),
+                            skin=skin, previews=False, progress=False, resume=True, frames="3:4")
+        assert res.skipped == [] and res.rendered == [3, 4]
+
+    def test_meshes(self, rig_skin, tmp_path):
+        rig, skin = rig_skin
+        res = render_frames(rig, poses(2), tmp_path, fmt="obj", skin=skin, progress=False)
+        assert res.rendered == [0, 1]
+        assert (tmp_path / "frame_0001.obj").read_text().count("\nf ") == len(skin.faces)
+
+
+class TestOptions:
+    def test_res(self):
+        assert parse_res("640x480") == (640, 480)
+        for bad in ("0x10", "10x", "axb", "-5x5"):
+            with pytest.raises(InputError):
+                parse_res(bad)
+
+    def test_frames(self):
+        assert parse_frames("2:4", 10) == range(2, 5)
+        assert parse_frames("7:", 10) == range(7, 10)
+        assert parse_frames(":1", 10) == range(0, 2)
+        assert parse_frames("3", 10) == range(3, 4)
+        for bad in ("9:3", "0:10", "x", "-1:2"):
+            with pytest.raises(InputError):
+                parse_frames(bad, 10)
+
+    def test_settings(self):
+        for bad in (dict(width=0), dict(spp=0), dict(seed=-1), dict(aovs=("beauty",)), dict(rfilter="tent")):
+            with pytest.raises(InputError):
+                RenderSettings(**bad)
