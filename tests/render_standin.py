@@ -16,6 +16,15 @@ from facerender.errors import InputError
 
 ZIPMAX = 0.2
 
+# Named tolerances of the render tests (to move into tests/tolerances.py, which the
+# render tests do not own).
+# Significance level of mitsuba.chi2's goodness-of-fit test of BSDF sampling.
+CHI2_SIGNIFICANCE = 0.01
+# A Monte Carlo albedo estimate of a BSDF may exceed 1 by at most this (sampling noise).
+ALBEDO_SLACK = 1e-2
+# Smallest mean linear radiance of the lit face in a tiny test render ("not black").
+MIN_FACE_RADIANCE = 0.02
+
 
 class StandInRig:
     def __init__(self, mask):

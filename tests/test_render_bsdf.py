@@ -8,7 +8,7 @@ import pytest
 import facerender.render  # noqa: F401  (configure_llvm before mitsuba)
 from facerender.errors import InputError
 from facerender.render.phong import bsdf_dict, check_albedo, phong_to_beckmann
-from tolerances import ALBEDO_SLACK, CHI2_SIGNIFICANCE
+from render_standin import ALBEDO_SLACK, CHI2_SIGNIFICANCE
 
 pytestmark = pytest.mark.slow
 

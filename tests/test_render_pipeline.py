@@ -15,8 +15,7 @@ from facerender.errors import InputError
 from facerender.render.exr import read_exr, read_header, REC709_CHROMATICITIES, temp_path
 from facerender.render.pipeline import (FaceRenderer, RenderSettings, parse_frames, parse_res, render_frames,
                                         render_still)
-from render_standin import ZIPMAX, poses, standin
-from tolerances import MIN_FACE_RADIANCE
+from render_standin import MIN_FACE_RADIANCE, ZIPMAX, poses, standin
 
 pytestmark = pytest.mark.slow
 
