@@ -56,8 +56,10 @@ _X_LEFT = np.array(
 # Surface z of each row (the face's horizontals), mask units.
 _Z_ROW = np.array([0.78, 0.55, 0.34, 0.16, 0.04, -0.19, -0.36, -0.52, -0.66, -0.80, -0.94, -1.20])
 # Depth (at x = 0) of each row without the nose: forehead, brow ridge, cheeks, lips, chin.
-_Y_PROFILE = np.array([0.12, -0.01, -0.08, -0.11, -0.09, -0.08, -0.09, -0.10, -0.12, -0.15, -0.14, -0.10])
-# How far back the face turns toward its sides, per row (y gained at |x| = 0.76).
+_Y_PROFILE = np.array([0.05, -0.07, -0.11, -0.12, -0.09, -0.08, -0.09, -0.10, -0.12, -0.15, -0.14, -0.10])
+# How far back the face turns toward its sides, per row (y gained at |x| = 0.76); the front
+# is flat to |x| = _X_FLAT (the appendix puts brow and forehead at y ~ -0.12 out to x = 0.4).
+_X_FLAT = 0.22
 _Y_SIDE = np.array([0.40, 0.42, 0.44, 0.45, 0.46, 0.44, 0.42, 0.42, 0.44, 0.48, 0.52, 0.56])
 
 
@@ -94,7 +96,7 @@ def _targets() -> np.ndarray:
         for c in range(COLS):
             k = c if c >= COLS // 2 else COLS - 1 - c
             x = _X_LEFT[r, k - COLS // 2] * (1 if c >= COLS // 2 else -1)
-            s = (abs(x) / 0.76) ** 2.0
+            s = (max(abs(x) - _X_FLAT, 0.0) / (0.76 - _X_FLAT)) ** 2
             y = _Y_PROFILE[r] + _Y_SIDE[r] * s + _feature_depth(r, c, x)
             T[r, c] = (x, y, _Z_ROW[r])
     return T
@@ -139,7 +141,7 @@ def _holes(u_knots, v_knots) -> tuple:
         "nostril_l": _almond((7.55, 8.45), 0.30, 0.22, n=8, pinch=0.2),
         "nostril_r": _almond((7.55, 6.55), 0.30, 0.22, n=8, pinch=0.2),
         # the mouth between rows 9 and 10, its corners next to columns 4 and 11
-        "mouth": _almond((9.5, 7.5), 3.25, 0.26, n=16, pinch=0.7),
+        "mouth": _almond((9.5, 7.5), 3.45, 0.26, n=16, pinch=0.7),
     }
     holes = []
     for name, rc in shapes.items():

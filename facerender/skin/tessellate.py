@@ -30,7 +30,7 @@ from .bspline import DEGREE, basis_functions, basis_matrix
 from .patch import SplinePatch
 from .trim import point_in_polygon, sample_curve
 
-__all__ = ["DEFAULT_DENSITY", "SkinMesh", "tessellate"]
+__all__ = ["DEFAULT_DENSITY", "SkinMesh", "surface_basis", "tessellate"]
 
 #: Default target vertex count: a smooth silhouette at film resolution.
 DEFAULT_DENSITY = 45_000
@@ -181,8 +181,12 @@ class SkinMesh:
         return loops
 
 
-def _sparse_basis(patch: SplinePatch, uv: np.ndarray):
-    """(B, Bu, Bv) sparse (M, R*C) basis rows at parameter points ``uv``."""
+def surface_basis(patch: SplinePatch, uv: np.ndarray):
+    """(B, Bu, Bv): sparse (M, R*C) basis rows at parameter points ``uv`` (M, 2).
+
+    ``B @ P.reshape(-1, 3)`` is the surface at ``uv``; ``Bu @ ...`` and ``Bv @ ...`` its exact
+    partial derivatives. Each row has the 16 weights of a bicubic patch.
+    """
     R, C = patch.shape
     su, bu = basis_functions(patch.u_knots, uv[:, 0], derivatives=1)
     sv, bv = basis_functions(patch.v_knots, uv[:, 1], derivatives=1)
@@ -287,7 +291,7 @@ def tessellate(patch: SplinePatch, density: int | None = None) -> SkinMesh:
         raise RuntimeError("triangulation added Steiner points; the trimming curves may cross")
     faces = out["triangles"][:, [0, 2, 1]].astype(np.int32)  # CCW in (u, v) -> outward (-y)
 
-    trim_B, trim_Bu, trim_Bv = _sparse_basis(patch, trim_uv)
+    trim_B, trim_Bu, trim_Bv = surface_basis(patch, trim_uv)
     return SkinMesh(
         uv=uv,
         faces=faces,
