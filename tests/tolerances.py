@@ -9,3 +9,21 @@ FD_RTOL = 1e-5
 TRIM_ON_CURVE = 1e-9
 # Mirror symmetry of the default mask (mask units).
 MIRROR_ATOL = 1e-12
+
+# Muscles, files and motion (tests/test_muscles_*.py, test_files_*.py, test_motion.py).
+# Muscle arithmetic against hand values and the loop reference (mask units).
+DISPLACEMENT_ATOL = 1e-12
+# Continuity when a second zipper starts: it goes from 0 to CONTINUITY_EPS and no control
+# point may move more than CONTINUITY_GAIN * CONTINUITY_EPS (the rule's bound is 2x).
+CONTINUITY_EPS = 1e-9
+CONTINUITY_GAIN = 4.0
+# The cosine curve frame by frame against its closed form (mask units).
+COSINE_ATOL = 1e-12
+# Appearance on the default mask's mesh, each AU at zipmax: the least movement of a
+# landmark that counts as "moves" (mask units), and the most a still one may move.
+APPEARANCE_MIN = 0.02
+STILL_ATOL = 1e-12
+# A left-only AU: a right-side landmark moves at most this fraction of its left twin.
+LEFT_ONLY_LEAK = 0.02
+# Mirror symmetry of the moved mesh under symmetry ON (mask units).
+MESH_MIRROR_ATOL = 1e-9

@@ -125,10 +125,10 @@ def resolve_reference(folder: Path, reference: str) -> Path:
     >>> resolve_reference(Path("/rig"), "../masks/default.spl").as_posix()
     '/rig/../masks/default.spl'
     """
-    pure = PurePosixPath(reference.replace("\\", "/"))
-    if pure.is_absolute():
-        return Path(pure)
-    parts = pure.parts
+    text = reference.replace("\\", "/")
+    if PurePosixPath(text).is_absolute():
+        return Path(text)
+    parts = text.split("/")  # not PurePosixPath.parts: that drops the "." of "./data/..."
     if len(parts) > 1 and parts[0] == "data":
         parts = parts[1:]
     return Path(folder, *parts)

@@ -58,10 +58,11 @@ def parse_facs(expr: str, rig: Rig) -> dict:
     named: dict = {}
     for raw in text.split("+"):
         term = raw.strip()
+        if term.lower() in _NEUTRAL:
+            raise InputError(f"{term!r} in FACS expression {expr!r}: neutral ('0') stands alone")
         m = _TERM.fullmatch(term)
         if m is None:
-            why = "'0' (neutral) stands alone" if term in _NEUTRAL else "expected [L|R]<AU number>[A-E]"
-            raise InputError(f"{term!r} in FACS expression {expr!r}: {why}, e.g. 'L12B'")
+            raise InputError(f"{term!r} in FACS expression {expr!r}: expected [L|R]<AU number>[A-E], e.g. 'L12B'")
         name = f"AU{int(m['number'])}"
         try:
             au = rig.action_unit(name)
