@@ -71,6 +71,10 @@ def run(args) -> int:
         from ..render.pipeline import parse_frames
 
         parse_frames(args.frames, 1 << 30)  # syntax and order now; the range once the script is read
+    if args.format == "exr":
+        from ..render.variant import choose_variant
+
+        choose_variant(settings.variant)  # an unusable --variant fails before the rig is read
     result = render_sequence(args.script, args.out, rig=args.rig, settings=settings, frames=args.frames,
                              fmt=args.format, resume=args.resume, previews=not args.no_preview,
                              progress=not args.quiet)

@@ -152,6 +152,10 @@ def fit_camera(spec: SceneSpec, bounds: np.ndarray, aspect: float = 1.0) -> Came
     return Camera(tuple(c - d * dist), tuple(c), tuple(up2), fov)
 
 
+# The face's area as the ambient light's "area" in its sampling weight (mask units^2).
+_AMBIENT_AREA = 2.0
+
+
 def _look_at(origin, target, up):
     import mitsuba as mi
 
@@ -190,7 +194,7 @@ def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: i
             "to_world": _look_at(camera.origin, camera.target, camera.up),
             "film": {"type": "hdrfilm", "width": int(width), "height": int(height), "pixel_format": "rgba",
                      "component_format": "float32", "rfilter": {"type": rfilter}},
-            "sampler": {"type": "independent", "sample_count": int(spp)},
+            "sampler": {"type": "multijitter", "sample_count": int(spp)},
         },
         "face": face,
     }
@@ -200,8 +204,12 @@ def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: i
         c = np.asarray(eye.center, float)
         to_world = _look_at(c, c + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale(float(eye.radius))
         d[f"eye_{eye.name}"] = {"type": "sphere", "to_world": to_world, "bsdf": eye_mat}
+    # Emitters are picked in proportion to their sampling_weight: make it their power,
+    # or the weak ones would take as many shadow rays as the key (4x the noise here).
     if "ambient" in data:
-        d["ambient"] = {"type": "constant", "radiance": {"type": "rgb", "value": list(data["ambient"]["radiance"])}}
+        rad = list(data["ambient"]["radiance"])
+        d["ambient"] = {"type": "constant", "radiance": {"type": "rgb", "value": rad},
+                        "sampling_weight": float(np.mean(rad)) * math.pi * _AMBIENT_AREA}
     target_default = tuple(camera.target)
     for i, light in enumerate(data.get("light", [])):
         w, h = light["size"]
@@ -209,7 +217,8 @@ def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: i
             mi.ScalarTransform4f().scale([w / 2, h / 2, 1.0])
         d[f"light_{light.get('name', i)}"] = {
             "type": "rectangle", "to_world": tw,
-            "emitter": {"type": "area", "radiance": {"type": "rgb", "value": list(light["radiance"])}},
+            "emitter": {"type": "area", "radiance": {"type": "rgb", "value": list(light["radiance"])},
+                        "sampling_weight": float(np.mean(light["radiance"])) * w * h},
         }
     if "backdrop" in data:
         b = data["backdrop"]
