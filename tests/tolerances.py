@@ -27,3 +27,14 @@ STILL_ATOL = 1e-12
 LEFT_ONLY_LEAK = 0.02
 # Mirror symmetry of the moved mesh under symmetry ON (mask units).
 MESH_MIRROR_ATOL = 1e-9
+
+# --- skin -------------------------------------------------------------------------
+# Second derivatives either side of a knot: "continuous" means they agree to this
+# relative to their size (C2); a doubled knot must jump by more than CURVATURE_JUMP_MIN.
+KNOT_SIDE_EPS = 1e-9
+C2_RTOL = 1e-5
+CURVATURE_JUMP_MIN = 0.05
+# How near the default mask's surface passes to the appendix landmarks (mask units).
+LANDMARK_ATOL = 0.06
+# Minimum vertex count of the default tessellation (issue: >= 40,000).
+DEFAULT_MIN_VERTICES = 40_000

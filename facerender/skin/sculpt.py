@@ -185,10 +185,15 @@ def sculpt_default() -> SplinePatch:
     u_knots = knot_vector(COLS, doubled=CREASE_COLS)
     v_knots = knot_vector(ROWS, doubled=FURROW_ROWS)
     T = _targets()
-    # Interpolate the targets at the Greville points: Bv P Bu^T = T, per coordinate.
+    # x and z are the roles' layout itself, so the grid keeps its order (section 4.4,
+    # step III: adjacencies fixed in the xz-plane). Depth is solved so the surface
+    # interpolates the target depths at the Greville points, Bv Y Bu^T = T_y: a B-spline
+    # lies inside its control polygon, and placing the points on the targets would flatten
+    # the nose and the brow. (Solving x and z too would fold the grid at the furrows.)
     Bu = basis_matrix(u_knots, greville(u_knots))
     Bv = basis_matrix(v_knots, greville(v_knots))
-    P = np.einsum("ri,icd,jc->rjd", np.linalg.inv(Bv), T, np.linalg.inv(Bu))
+    P = T.copy()
+    P[..., 1] = np.linalg.inv(Bv) @ T[..., 1] @ np.linalg.inv(Bu).T
     ties = default_ties()
     # Doubled points: each pair meets at its mean.
     for (r, c), (r2, c2) in ties:

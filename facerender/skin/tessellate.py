@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import triangle
+from threadpoolctl import ThreadpoolController
 
 from .bspline import DEGREE, basis_functions, basis_matrix
 from .patch import SplinePatch
@@ -34,6 +35,11 @@ __all__ = ["DEFAULT_DENSITY", "SkinMesh", "surface_basis", "tessellate"]
 
 #: Default target vertex count: a smooth silhouette at film resolution.
 DEFAULT_DENSITY = 45_000
+
+# The per-frame products are small (a few hundred rows): BLAS threads only contend here,
+# badly so on a loaded two-core machine (80 ms instead of 3 ms measured), so each
+# evaluation runs BLAS on one thread.
+_BLAS = ThreadpoolController()
 
 # Lattice points closer than this to a trimming curve (in lattice steps) are dropped, so the
 # curve samples never crowd a lattice point into a sliver.
@@ -94,6 +100,10 @@ class SkinMesh:
         normals : (N, 3) float64
             ``normalize(S_v x S_u)``: out of the face, toward the camera (-y).
         """
+        with _BLAS.limit(limits=1, user_api="blas"):
+            return self._evaluate(control_points)
+
+    def _evaluate(self, control_points):
         R, C = self.grid_shape
         P = np.ascontiguousarray(control_points, dtype=np.float64).reshape(R, C * 3)
         nu, nv = len(self.lattice_u), len(self.lattice_v)

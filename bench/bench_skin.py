@@ -1,0 +1,48 @@
+"""Per-frame skin cost: re-evaluate positions and normals of the default mesh.
+
+Reports the median time of ``SkinMesh.evaluate`` (lattice fast path) against the plain
+sparse product ``B @ P`` with 16 weights a vertex, measured in the same run.
+"""
+
+import time
+
+import numpy as np
+
+
+def _median_ms(fn, repeat=200):
+    fn()
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return 1e3 * float(np.median(times))
+
+
+def _sparse_evaluate(B, Bu, Bv, P):
+    S, Su, Sv = B @ P, Bu @ P, Bv @ P
+    n = np.cross(Sv, Su)
+    return S, n / np.linalg.norm(n, axis=1, keepdims=True)
+
+
+def main():
+    from facerender.files.spl import read_spl
+    from facerender.paths import default_mask
+    from facerender.skin.tessellate import surface_basis, tessellate
+
+    patch = read_spl(default_mask())
+    t = time.perf_counter()
+    mesh = tessellate(patch)
+    t_tess = time.perf_counter() - t
+    P = patch.control_points
+    fast = _median_ms(lambda: mesh.evaluate(P))
+    B, Bu, Bv = surface_basis(patch, mesh.uv)
+    flat = P.reshape(-1, 3)
+    plain = _median_ms(lambda: _sparse_evaluate(B, Bu, Bv, flat))
+    print(f"default mesh: {mesh.n_vertices} vertices, {len(mesh.faces)} triangles (tessellated once in {t_tess:.2f} s)")
+    print(f"evaluate positions + normals: {fast:.2f} ms/frame (median of 200)  [target <= 2 ms]")
+    print(f"plain sparse B @ P + np.cross: {plain:.2f} ms/frame  -> fast path {plain / fast:.1f}x faster")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,67 @@
+"""`facerender pose ... --out FILE.obj|.ply` and `facerender mask`."""
+
+import json
+
+import numpy as np
+import pytest
+
+from facerender.cli import main
+from facerender.files.spl import read_spl
+from facerender.paths import default_mask
+
+
+def _read_obj(path):
+    counts = {"v": 0, "vt": 0, "vn": 0, "f": 0}
+    faces = []
+    for line in path.read_text().splitlines():
+        tag = line.split(" ", 1)[0]
+        if tag in counts:
+            counts[tag] += 1
+        if tag == "f":
+            faces.append([int(c.split("/")[0]) for c in line.split()[1:]])
+    return counts, np.array(faces)
+
+
+def test_pose_neutral_obj_default_density(tmp_path, capsys):
+    out = tmp_path / "neutral.obj"
+    assert main(["pose", "neutral", "--out", str(out)]) == 0
+    counts, faces = _read_obj(out)
+    assert counts["v"] == counts["vt"] == counts["vn"] >= 40_000
+    assert counts["f"] > 80_000
+    assert faces.min() == 1 and faces.max() == counts["v"]
+
+
+def test_pose_ply_density_and_control_points(tmp_path):
+    out, cp = tmp_path / "smile.ply", tmp_path / "cp.json"
+    assert main(["pose", "12", "--out", str(out), "--density", "3000", "--control-points", str(cp)]) == 0
+    head = out.read_bytes().split(b"end_header\n")[0].decode()
+    n = int(head.split("element vertex ")[1].split()[0])
+    assert 2000 < n < 4000 and "property float nx" in head and "property float u" in head
+    doc = json.loads(cp.read_text())
+    assert doc["rows"] == 12 and doc["cols"] == 16 and len(doc["points"]) == 192
+    rest = read_spl(default_mask()).control_points.reshape(-1, 3)
+    moved = np.linalg.norm(np.array(doc["points"]) - rest, axis=1)
+    assert moved.max() > 0.05  # AU12 moved the lip corners
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["pose", "neutral", "--out", "x.stl"], "--out must end in .obj, .ply, .exr or .png"),
+        (["pose", "neutral", "--out", "x.obj", "--density", "3"], "--density must be at least 64"),
+        (["mask", "--out", "x.spl", "--nose-length", "5"], "--nose-length must be in [0.8, 1.25]"),
+        (["mask", "--out", "x.txt"], "--out must name a .spl file"),
+    ],
+)
+def test_bad_options_exit_2(tmp_path, monkeypatch, capsys, argv, message):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_mask_writes_a_valid_facial_type(tmp_path, capsys):
+    out = tmp_path / "type.spl"
+    assert main(["mask", "--out", str(out), "--eye-separation", "1.15", "--face-width", "0.9", "--name", "narrow"]) == 0
+    p = read_spl(out)
+    assert p.name == "narrow"
+    assert main(["validate", str(out)]) == 0
