@@ -253,7 +253,7 @@ def _tie_roots(ties, shape) -> np.ndarray:
     return roots
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Rig:
     """A mask and the Action Units that move it: the whole model of one face.
 
@@ -268,7 +268,8 @@ class Rig:
     -----
     A dense form is precomputed on construction: for each affector a the displacement
     per unit contraction of every control point, ``V[a] (R*C, 3)``, so that a pose costs
-    a few small matrix products (:meth:`control_points`).
+    a few small matrix products (:meth:`control_points`). Rigs compare by identity (the
+    mask holds arrays); ``dataclasses.replace(rig, action_units=...)`` makes a new one.
     """
 
     mask: object

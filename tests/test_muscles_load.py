@@ -1,0 +1,47 @@
+"""load_rig: the default rig, and a bad rig stopping at the file that is wrong."""
+
+import shutil
+
+import pytest
+
+from facerender.errors import InputError
+from facerender.muscles import load_rig
+from facerender.paths import default_mask, default_rig
+from muscle_fixtures import RIG_DIR
+
+
+def test_default_rig():
+    rig = load_rig()
+    assert rig.au_names() == ["AU1", "AU2", "AU4", "AU12"]
+    assert rig.mask.shape == (12, 16)
+    assert rig.source == default_rig()
+    assert load_rig(default_rig()).zipper_keys() == rig.zipper_keys()
+
+
+@pytest.fixture
+def rig_copy(tmp_path):
+    shutil.copytree(RIG_DIR, tmp_path / "rig")
+    (tmp_path / "masks").mkdir()
+    shutil.copy(default_mask(), tmp_path / "masks")
+    return tmp_path / "rig"
+
+
+def test_points_checked_against_the_masks_grid(rig_copy):
+    mus = rig_copy / "AU2L.mus"
+    mus.write_text(mus.read_text().replace("4 10", "12 10"))
+    with pytest.raises(InputError) as caught:
+        load_rig(rig_copy / "face.file")
+    assert str(caught.value) == f"{mus}:7: control point (12, 10) outside the 12 x 16 grid"
+
+
+def test_an_au_twice(rig_copy):
+    (rig_copy / "twice.file").write_text("../masks/default.spl\n2\nau1.au\n./au1.au\n")
+    with pytest.raises(InputError, match="AU1 is defined twice"):
+        load_rig(rig_copy / "twice.file")
+
+
+def test_bad_mask_reported_in_the_mask(rig_copy):
+    spl = rig_copy.parent / "masks" / "default.spl"
+    spl.write_text(spl.read_text().replace("grid 12 16", "grid 12 x"))
+    with pytest.raises(InputError, match=r"default\.spl:\d+: expected an integer for columns, got 'x'"):
+        load_rig(rig_copy / "face.file")
