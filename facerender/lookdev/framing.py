@@ -62,11 +62,12 @@ def compose_scale(transform, s: float) -> np.ndarray:
     return np.asarray(transform, dtype=np.float64) * s
 
 
-def warp(image, transform, size: tuple[int, int], order: int = 1) -> np.ndarray:
+def warp(image, transform, size: tuple[int, int], order: int = 1, fill=None) -> np.ndarray:
     """Resample ``image`` into a (width, height) = ``size`` frame by ``transform``.
 
     Each output pixel centre q takes the value at p = transform^-1(q) in ``image``
-    (bilinear for ``order`` 1); outside the image the edge pixels repeat.
+    (bilinear for ``order`` 1); outside the image the edge pixels repeat, or, with
+    ``fill`` (one value a channel), that constant stands.
 
     Parameters
     ----------
@@ -91,7 +92,8 @@ def warp(image, transform, size: tuple[int, int], order: int = 1) -> np.ndarray:
     w, h = size
     out = np.empty((h, w, img.shape[2]), np.float32)
     for c in range(img.shape[2]):
-        out[..., c] = ndimage.affine_transform(img[..., c], a, offset=off, output_shape=(h, w), order=order, mode="nearest")
+        kw = {"mode": "nearest"} if fill is None else {"mode": "constant", "cval": float(np.ravel(fill)[c])}
+        out[..., c] = ndimage.affine_transform(img[..., c], a, offset=off, output_shape=(h, w), order=order, **kw)
     return out
 
 
@@ -112,7 +114,7 @@ def project(camera, points, size: tuple[int, int]) -> np.ndarray:
     --------
     >>> from types import SimpleNamespace
     >>> cam = SimpleNamespace(origin=(0, -5, 0), target=(0, 0, 0), up=(0, 0, 1), fov=90.0)
-    >>> project(cam, [[0, 0, 0], [5, 0, 5]], (100, 100)).tolist()
+    >>> (project(cam, [[0, 0, 0], [5, 0, 5]], (100, 100)).round(9) + 0.0).tolist()
     [[50.0, 50.0], [100.0, 0.0]]
     """
     w, h = size

@@ -7,7 +7,8 @@ code (with an optional caption) under it.
 Notes
 -----
 Photographs are display-referred RGB in [0, 1]; renders are scene-linear RGBA, shown
-through the sRGB transfer curve, clipped to [0, 1], over black.
+through the sRGB transfer curve, clipped to [0, 1], over black. Beyond the render's own
+frame its background goes on in the median colour of its border.
 """
 
 from __future__ import annotations
@@ -81,7 +82,10 @@ def _display_render(pair: Pair, size: tuple[int, int], scale: float):
 
     r = np.asarray(pair.render, dtype=np.float32)
     rgb = r[..., :3]  # Mitsuba's RGBA is premultiplied by coverage: over black it is RGB itself
-    cell = framing.warp(rgb, framing.compose_scale(pair.transform, scale), size)
+    # Where the photograph's frame reaches past the render's, the render's background
+    # continues as its border's median colour (repeating the noisy edge would streak).
+    border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
+    cell = framing.warp(rgb, framing.compose_scale(pair.transform, scale), size, fill=np.median(border, axis=0))
     return Image.fromarray(srgb_encode(cell), "RGB")
 
 
