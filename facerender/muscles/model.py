@@ -267,8 +267,9 @@ class Rig:
     Notes
     -----
     A dense form is precomputed on construction: for each affector a the displacement
-    per unit contraction of every control point, ``V[a] (R*C, 3)``, so that a pose costs
-    a few small matrix products (:meth:`control_points`). Rigs compare by identity (the
+    per unit contraction of every control point a muscle pulls (with its tie group),
+    ``V[a] (Pa, 3)``, so that a pose costs a few small matrix products
+    (:meth:`control_points`). Rigs compare by identity (the
     mask holds arrays); ``dataclasses.replace(rig, action_units=...)`` makes a new one.
     """
 
@@ -306,8 +307,14 @@ class Rig:
         select = np.zeros((len(keys), n_aff))
         select[aff_zip, np.arange(n_aff)] = 1.0
         roots = _tie_roots(self.mask.ties, (rows, cols))
-        group = (roots[:, None] == roots[None, :]).astype(np.float64)  # (P, P)
         followers = np.flatnonzero(roots != np.arange(rows * cols))
+        # Only the points some muscle pulls, and their tie groups, ever move: work on those.
+        touched = {r * cols + c for au in self.action_units for z in au.zippers for a in z.affectors
+                   for m in a.muscles for r, c in m.points}
+        touched_roots = np.unique(roots[sorted(touched)]) if touched else np.zeros(0, dtype=np.int64)
+        active = np.flatnonzero(np.isin(roots, touched_roots))
+        vec = np.array(vec).reshape(n_aff, rows * cols, 3) if n_aff else np.zeros((0, rows * cols, 3))
+        group = roots[active]
         dense = dict(
             keys=keys,
             index=index,
@@ -315,9 +322,10 @@ class Rig:
             aff_zip=np.array(aff_zip, dtype=np.int64),
             lmin=np.array(lmin),
             lmax=np.array(lmax),
-            vec=np.array(vec).reshape(n_aff, rows * cols * 3) if n_aff else np.zeros((0, rows * cols * 3)),
+            active=active,
+            vec=np.ascontiguousarray(vec[:, active].reshape(n_aff, -1)),
             select=select,
-            group=group,
+            group=(group[:, None] == group[None, :]).astype(np.float64),  # (Pa, Pa)
             tied=bool(len(followers)),
             followers=followers,
             roots=roots[followers],
@@ -423,12 +431,20 @@ class Rig:
             raise InputError(f"zipper lengths must be finite numbers, got {dict(pose)}")
         return np.clip(z, 0.0, d["zipmax"])
 
-    def displacements(self, pose: Mapping) -> np.ndarray:
-        """(J, R*C, 3) float64: each zipper's summed displacement of every point."""
+    def _active_displacements(self, pose: Mapping) -> np.ndarray:
+        """(J, Pa, 3): each zipper's summed displacement of the points muscles pull."""
         d = self._dense
         z = self.lengths(pose)
         c = np.clip(z[d["aff_zip"]], d["lmin"], d["lmax"]) - d["lmin"]
         return ((d["select"] * c) @ d["vec"]).reshape(len(d["keys"]), -1, 3)
+
+    def displacements(self, pose: Mapping) -> np.ndarray:
+        """(J, R*C, 3) float64: each zipper's summed displacement of every point, before
+        zippers combine."""
+        d = self._dense
+        out = np.zeros((len(d["keys"]), len(d["rest"]), 3))
+        out[:, d["active"]] = self._active_displacements(pose)
+        return out
 
     def control_points(self, pose: Mapping) -> np.ndarray:
         """The mask's control points moved by the muscles.
@@ -445,16 +461,17 @@ class Rig:
             Rest positions plus the combined displacements, ties enforced.
         """
         d = self._dense
-        disp = self.displacements(pose)  # (J, P, 3)
-        mag = np.sqrt(np.einsum("jpk,jpk->jp", disp, disp))  # (J, P)
-        num = np.einsum("jp,jpk->pk", mag, disp)
-        den = mag.sum(axis=0)
+        disp = self._active_displacements(pose)  # (J, Pa, 3)
+        mag = np.sqrt((disp * disp).sum(axis=2))  # (J, Pa)
+        num = (mag[:, :, None] * disp).sum(axis=0)  # sum_j |d_j| d_j
+        den = mag.sum(axis=0)  # sum_j |d_j|
         if d["tied"]:
             num = d["group"] @ num
             den = d["group"] @ den
         out = np.zeros_like(num)
         np.divide(num, den[:, None], out=out, where=den[:, None] > 0)
-        points = d["rest"] + out
+        points = d["rest"].copy()
+        points[d["active"]] += out
         if d["tied"]:
             points[d["followers"]] = points[d["roots"]]
         return points.reshape(self.mask.control_points.shape)
