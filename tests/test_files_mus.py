@@ -64,3 +64,14 @@ def test_malformed(tmp_path, capsys, text, line, message):
 def test_missing(tmp_path, capsys):
     assert cli_main(["validate", str(tmp_path / "none.mus")]) == 2
     assert "muscle file not found: " in capsys.readouterr().err
+
+
+def test_process_exit_code(tmp_path):
+    import subprocess
+    import sys
+
+    path = tmp_path / "bad.mus"
+    path.write_text("0 0 1\n1.0\n2\n3 9\n")
+    done = subprocess.run([sys.executable, "-m", "facerender", "validate", str(path)], capture_output=True, text=True)
+    assert done.returncode == 2
+    assert done.stderr.strip() == f"facerender validate: {path}:4: expected 2 control points, found 1"

@@ -97,8 +97,9 @@ class Tokens:
         except ValueError:
             raise self.error(f"expected an integer for {what}, got {word!r}", line) from None
         if (low is not None and value < low) or (high is not None and value > high):
-            span = f"{low if low is not None else '-inf'}..{high if high is not None else 'inf'}"
-            raise self.error(f"expected {what} in {span}, got {value}", line)
+            span = f"in {low}..{high}" if low is not None and high is not None else (
+                f">= {low}" if low is not None else f"<= {high}")
+            raise self.error(f"expected {what} {span}, got {value}", line)
         return value
 
     def vector(self, what: str, n: int = 3) -> tuple[float, ...]:
