@@ -193,7 +193,9 @@ def sculpt_default() -> SplinePatch:
     Bu = basis_matrix(u_knots, greville(u_knots))
     Bv = basis_matrix(v_knots, greville(v_knots))
     P = T.copy()
-    P[..., 1] = np.linalg.inv(Bv) @ T[..., 1] @ np.linalg.inv(Bu).T
+    # One damped step toward interpolation (P = T + (T - B T)), not the exact solve: the
+    # exact inverse rings around the nose and leaves vertical ripples down the cheeks.
+    P[..., 1] = 2 * T[..., 1] - Bv @ T[..., 1] @ Bu.T
     ties = default_ties()
     # Doubled points: each pair meets at its mean.
     for (r, c), (r2, c2) in ties:
