@@ -70,6 +70,9 @@ class TestAppearanceAtZipmax:
         inner, outer = d[landmarks["inner_brow", side]], d[landmarks["outer_brow", side]]
         assert inner[2] > APPEARANCE_MIN
         assert inner[2] > outer[2] + APPEARANCE_MIN
+        # "the outer corner of the brows may pull inwards towards the center line"
+        toward_midline = -outer[0] if side == 0 else outer[0]
+        assert toward_midline > APPEARANCE_MIN
 
     @pytest.mark.parametrize("side", [0, 1])
     def test_au2_raises_the_outer_brow_more_than_the_inner(self, rig, mesh, rest, landmarks, side):
