@@ -14,7 +14,7 @@ READERS = {
     ".spl": "facerender.files.spl:read_spl",
     ".au": "facerender.files.au:read_au",
     ".mus": "facerender.files.mus:read_mus",
-    ".file": "facerender.files.names:read_names",
+    ".file": "facerender.muscles:load_rig",  # the whole rig: its mask, AUs and muscles
     ".scr": "facerender.files.scr:read_script",
 }
 

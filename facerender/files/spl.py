@@ -150,7 +150,7 @@ def format_spl(patch: SplinePatch) -> str:
     rows, cols = patch.shape
     out = [
         f"{MAGIC} {VERSION}",
-        "# facerender spline patch: grammar in docs/formats.md",
+        "# facerender spline patch: grammar in docs/spl-format.md",
         f"name {patch.name}",
         f"grid {rows} {cols}  # rows columns",
         "order 4 4  # v u (cubic)",

@@ -59,7 +59,7 @@ _Z_ROW = np.array([0.78, 0.55, 0.34, 0.16, 0.04, -0.19, -0.36, -0.52, -0.66, -0.
 _Y_PROFILE = np.array([0.05, -0.07, -0.11, -0.12, -0.09, -0.08, -0.09, -0.10, -0.12, -0.15, -0.14, -0.10])
 # How far back the face turns toward its sides, per row (y gained at |x| = 0.76); the front
 # is flat to |x| = _X_FLAT (the appendix puts brow and forehead at y ~ -0.12 out to x = 0.4).
-_X_FLAT = 0.22
+_X_FLAT = 0.30
 _Y_SIDE = np.array([0.40, 0.42, 0.44, 0.45, 0.46, 0.44, 0.42, 0.42, 0.44, 0.48, 0.52, 0.56])
 
 
