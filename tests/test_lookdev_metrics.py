@@ -15,7 +15,7 @@ SHARMA_PAIR1 = ((50.0, 2.6772, -79.7751), (50.0, 0.0, -82.7485), 2.0425)
 SHARMA_ATOL = 1e-4
 
 
-@pytest.mark.parametrize("name", ["metrics", "manifest", "photo", "framing", "sheet"])
+@pytest.mark.parametrize("name", ["metrics", "manifest", "photo", "framing", "sheet", "synthetic"])
 def test_doctests(name):
     module = importlib.import_module(f"facerender.lookdev.{name}")
     result = doctest.testmod(module)

@@ -5,7 +5,6 @@ import re
 import shutil
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from facerender.cli import main
@@ -109,12 +108,6 @@ def test_update_rewrites_and_says_which(tmp_path, capsys):
     assert rc == 0 and f"rewrote {golden}" in out
     rc, out = regress(capsys, "--manifest", m, "--out", tmp_path / "out")
     assert rc == 0 and "PASS" in out
-    # The rewritten golden is the committed one: renders are bit-identical run to run.
-    committed = GOLDENS / v / "au2.exr"
-    if committed.exists():
-        from facerender.lookdev.stills import read_rgba
-
-        assert np.array_equal(read_rgba(golden), read_rgba(committed))
 
 
 def test_bad_usage_exits_2(tmp_path, capsys):

@@ -4,8 +4,8 @@ A case passes when its mean FLIP error and its mean CIEDE2000 difference against
 golden ``goldens/<variant>/<case>.exr`` are both within the case's thresholds. A case
 without a golden fails ("missing"): a suite that passes must have compared everything.
 A failing case leaves, in the output folder, ``<case>.render.exr``, ``<case>.golden.exr``
-and the heat maps ``<case>.flip.png`` (FLIP, 0 black to 1 white) and ``<case>.delta_e.png``
-(CIEDE2000, 0 black to 10 and above white).
+and the heat maps ``<case>.flip.png`` (FLIP, 0 black to 0.25 and above white) and
+``<case>.delta_e.png`` (CIEDE2000, 0 black to 10 and above white).
 """
 
 from __future__ import annotations
@@ -20,9 +20,12 @@ import numpy as np
 from . import metrics
 from .manifest import Case, Manifest
 
-__all__ = ["Outcome", "run_manifest", "compare_case", "write_failure", "DELTA_E_HEAT_MAX"]
+__all__ = ["Outcome", "run_manifest", "compare_case", "write_failure", "FLIP_HEAT_MAX", "DELTA_E_HEAT_MAX"]
 
-DELTA_E_HEAT_MAX = 10.0  # CIEDE2000 units shown as white in <case>.delta_e.png
+# The values shown as white in the heat maps: regressions are mostly subtle, so FLIP's
+# own [0, 1] scale would leave them nearly black.
+FLIP_HEAT_MAX = 0.25
+DELTA_E_HEAT_MAX = 10.0
 
 # render(case, exr_path) -> the case's image (H, W, 4) float32, also written to exr_path.
 RenderFn = Callable[[Case, Path], np.ndarray]
@@ -86,7 +89,7 @@ def write_failure(out_dir: Path, case: Case, render_exr: Path, golden_exr: Path,
         shutil.copyfile(golden_exr, dst)
         written.append(dst)
     if d is not None:
-        for suffix, values, vmax in (("flip", d.flip, 1.0), ("delta_e", d.delta_e, DELTA_E_HEAT_MAX)):
+        for suffix, values, vmax in (("flip", d.flip, FLIP_HEAT_MAX), ("delta_e", d.delta_e, DELTA_E_HEAT_MAX)):
             dst = out_dir / f"{case.name}.{suffix}.png"
             Image.fromarray(metrics.heat_map(values, vmax), "RGB").save(dst)
             written.append(dst)

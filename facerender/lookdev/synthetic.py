@@ -112,8 +112,11 @@ def draw_photo(expr: str, size=(240, 300), face=None, eyes=(0.29, 0.43, 0.71, 0.
     d.line([at(0.5, 0.5), at(0.46, 0.66), at(0.54, 0.66)], fill=ink, width=k)
     left_c = (0.34 - 0.05 * amount(12, "R"), 0.80 - 0.06 * amount(12, "R"))
     right_c = (0.66 + 0.05 * amount(12, "L"), 0.80 - 0.06 * amount(12, "L"))
-    mid = (0.5, 0.81 + 0.02 * (amount(12, "L") + amount(12, "R")))
-    d.line([at(*left_c), at(*mid), at(*right_c)], fill=(150, 60, 60), width=3 * k, joint="curve")
+    sag = 0.01 + 0.02 * (amount(12, "L") + amount(12, "R"))
+    t = np.linspace(0.0, 1.0, 24)
+    lips = [at(left_c[0] + (right_c[0] - left_c[0]) * s_, left_c[1] + (right_c[1] - left_c[1]) * s_ + 4 * sag * s_ * (1 - s_))
+            for s_ in t]
+    d.line(lips, fill=(150, 60, 60), width=3 * k, joint="curve")
     im = im.resize((w, h), Image.Resampling.LANCZOS)
     arr = np.asarray(im, dtype=np.float32) / 255.0
     arr = np.clip(arr + np.random.default_rng(seed).normal(0.0, 0.006, arr.shape).astype(np.float32), 0, 1)
