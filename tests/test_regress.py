@@ -118,3 +118,17 @@ def test_bad_usage_exits_2(tmp_path, capsys):
     bad = one_case_manifest(tmp_path, 'name = "x"\nexpr = "99"')
     rc, out = regress(capsys, "--manifest", bad)
     assert rc == 2 and "case 'x'" in out
+
+
+def test_scalar_goldens_pass(tmp_path):
+    """The other variant's goldens (scalar_rgb: roughplastic skin), in a process of its own
+    so this one's Mitsuba variant stays as it is."""
+    import subprocess
+    import sys
+
+    if not (GOLDENS / "scalar_rgb").is_dir():
+        pytest.skip("no scalar_rgb goldens")
+    p = subprocess.run([sys.executable, "-m", "facerender", "regress", "--manifest", str(MANIFEST), "--variant",
+                        "scalar_rgb", "--out", str(tmp_path / "out")], capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert f"all {len(read_manifest(MANIFEST).cases)} case(s) match" in p.stdout
