@@ -1,0 +1,647 @@
+"""The editor in the browser: a viser page drawn from :class:`~.state.EditorState`.
+
+The page holds no state of its own. A marker drag, a slider, a button arrive here as
+events; they are passed to the state classes, and what changed is drawn back (the face
+mesh, markers, sliders). Bad input from the page (a path outside the ``--workdir``
+folders, a malformed file) becomes a notification in the page and the server goes on.
+
+Scene tree::
+
+    /face                    the skin mesh (draggable in spline-molder mode)
+    /eyes/<name>             eye globes
+    /zippers                 a frame ZIPPER_LIFT in front of the mask
+    /zippers/<label>/strip   a strip from the zipper point toward the origin
+    /zippers/<label>/marker  the draggable marker (slides along the strip only)
+    /zippers/<label>/origin  the strip's static end
+    /zippers/<label>/label   the .au label (AU1L, AU1R, ...)
+    /molder/grid             the control polygon (rows and columns)
+    /molder/points           the control points (draggable)
+    /molder/selected         the picked point
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+import traceback
+from pathlib import Path
+
+import numpy as np
+import viser
+import viser.transforms as vtf
+
+from ..errors import InputError
+from .state import EditorState
+from .view import SphereCamera
+from .workdirs import Workdirs
+
+__all__ = ["EditorApp", "SKIN_RGB"]
+
+SKIN_RGB = (226, 184, 160)
+EYE_RGB = (235, 235, 228)
+MARKER_RADIUS = 0.025
+POINT_RADIUS = 0.018
+#: The zippers are drawn this far in front of the mask (toward -y, the viewer): their
+#: vectors lie up to 0.05 inside the skin, which would hide them. Only the drawing moves;
+#: drags are taken back into the zippers' own coordinates.
+ZIPPER_LIFT = np.array([0.0, -0.08, 0.0])
+BAD_INPUT = (InputError, ValueError, OSError, UnicodeDecodeError)
+
+
+def _rgb(color) -> tuple:
+    return tuple(int(round(255 * float(np.clip(c, 0, 1)))) for c in color)
+
+
+def _sphere(radius: float, n: int = 8):
+    """A small UV sphere mesh (vertices, faces) for the control-point instances."""
+    th = np.linspace(0, np.pi, n + 1)
+    ph = np.linspace(0, 2 * np.pi, 2 * n, endpoint=False)
+    t, p = np.meshgrid(th, ph, indexing="ij")
+    v = radius * np.stack([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)], -1).reshape(-1, 3)
+    m = 2 * n
+    faces = []
+    for i in range(n):
+        for j in range(m):
+            a, b = i * m + j, i * m + (j + 1) % m
+            c, d = a + m, b + m
+            faces += [(a, c, b), (b, c, d)]
+    return v.astype(np.float32), np.array(faces, dtype=np.uint32)
+
+
+def camera_forward(wxyz) -> np.ndarray:
+    """(3,) view direction of a viser camera (OpenCV convention: +z looks forward)."""
+    return vtf.SO3(np.asarray(wxyz, dtype=np.float64)).as_matrix()[:, 2]
+
+
+def camera_up(wxyz) -> np.ndarray:
+    """(3,) up direction of a viser camera (OpenCV convention: -y is up)."""
+    return -vtf.SO3(np.asarray(wxyz, dtype=np.float64)).as_matrix()[:, 1]
+
+
+class EditorApp:
+    """The editor's viser server.
+
+    Parameters
+    ----------
+    state : EditorState
+    workdirs : Workdirs
+        The only folders files are read from and written to.
+    host, port : str, int
+        Where to serve; ``port=0`` picks a free port (see :attr:`port`).
+    """
+
+    def __init__(self, state: EditorState, workdirs: Workdirs, host: str = "127.0.0.1", port: int = 8080, verbose: bool = False):
+        self.state = state
+        self.workdirs = workdirs
+        self.lock = threading.RLock()
+        self.mesh_version = 0
+        self.mesh_sent_at = 0.0
+        self.last_error = None
+        self.messages: list[str] = []
+        self._player = None
+        self._render_thread = None
+        self._camera_set_at = 0.0
+        self.server = viser.ViserServer(host=host, port=port, label="facerender edit", verbose=verbose)
+        self.port = self.server.get_port()
+        self.host = host
+        positions = state.positions()
+        lo, hi = positions.min(0), positions.max(0)
+        center = (lo + hi) / 2
+        fov = 35.0
+        rho = 1.35 * float(max(hi[2] - lo[2], hi[0] - lo[0])) / 2 / np.tan(np.radians(fov) / 2)
+        self.home = SphereCamera(rho=rho, theta=0.0, phi=0.0, target=tuple(center), fov=fov)
+        self.camera = self.home
+        self._build_scene(positions)
+        self._build_gui()
+        self._apply_camera(self.camera, initial=True)
+
+    # -- helpers --------------------------------------------------------------------
+    @property
+    def url(self) -> str:
+        return f"http://{self.host}:{self.port}"
+
+    def stop(self) -> None:
+        self.stop_playing()
+        self.server.stop()
+
+    def notify(self, client, title: str, body: str, color: str = "red") -> None:
+        """A message in the page: a notification to ``client`` (or everyone) + status line."""
+        self.messages.append(f"{title}: {body}")
+        self.status.content = f"**{title}:** {body}"
+        targets = [client] if client is not None else list(self.server.get_clients().values())
+        for c in targets:
+            try:
+                c.add_notification(title, body, auto_close_seconds=8.0, color=color)
+            except Exception:  # a client gone away is no reason to fail
+                pass
+
+    def _guard(self, what: str, fn):
+        """Run a page action; bad input becomes a message in the page, never a crash."""
+
+        def run(event=None):
+            client = getattr(event, "client", None)
+            try:
+                return fn(event)
+            except BAD_INPUT as exc:
+                self.last_error = str(exc)
+                self.notify(client, f"{what} failed", str(exc))
+            except Exception as exc:  # keep serving; say what happened
+                traceback.print_exc()
+                self.last_error = f"{type(exc).__name__}: {exc}"
+                self.notify(client, f"{what}: internal error", self.last_error)
+
+        return run
+
+    # -- scene ----------------------------------------------------------------------
+    def _build_scene(self, positions) -> None:
+        sc = self.server.scene
+        sc.set_up_direction("+z")
+        sc.world_axes.visible = False
+        # No HDRI environment and no soft shadows: in software GL (a browser without a GPU)
+        # each costs seconds a frame. A key, a fill and an ambient light instead (a
+        # directional light shines from its position toward the origin).
+        sc.configure_environment_map(None)
+        sc.configure_default_lights(enabled=False, cast_shadow=False)
+        sc.add_light_ambient("/lights/ambient", intensity=0.55)
+        sc.add_light_directional("/lights/key", intensity=2.2, position=(-1.2, -2.0, 1.6), cast_shadow=False)
+        sc.add_light_directional("/lights/fill", intensity=0.9, position=(1.6, -1.2, -0.4), cast_shadow=False)
+        st = self.state
+        self.face = sc.add_mesh_simple(
+            "/face", positions.astype(np.float32), st.mesh.faces.astype(np.uint32), color=SKIN_RGB, side="double",
+            cast_shadow=False, receive_shadow=False,
+        )
+        for eye in getattr(st.rig.mask, "eyes", ()):
+            sc.add_icosphere(f"/eyes/{eye.name}", radius=float(eye.radius), color=EYE_RGB, position=tuple(eye.center))
+        self.markers, self.sliders = {}, {}
+        sc.add_frame("/zippers", show_axes=False, position=tuple(ZIPPER_LIFT))
+        for key in st.zippers.keys():
+            label = st.rig.zipper(key).label
+            color = _rgb(st.rig.action_unit(key[0]).color)
+            a, b = st.zippers.strip(key)
+            zp = st.rig.zipper(key)
+            sc.add_line_segments(f"/zippers/{label}/strip", np.array([[a, b]], dtype=np.float32), color, thickness=0.012)
+            sc.add_icosphere(f"/zippers/{label}/origin", radius=0.012, color=color, position=tuple(zp.origin))
+            # At the strip's far end: AU1's and AU4's zipper points nearly coincide.
+            sc.add_label(f"/zippers/{label}/label", label, position=tuple(b + np.array([0.0, -0.03, 0.0])),
+                         font_screen_scale=0.8, anchor="bottom-center")
+            m = sc.add_icosphere(
+                f"/zippers/{label}/marker", radius=MARKER_RADIUS, color=color, position=tuple(st.zippers.marker(key))
+            )
+            self.markers[key] = m
+        self._marker_drags = {key: self._marker_drag(key) for key in self.markers}
+        self._bind_drags(molder=False)
+        cp = st.control_points()
+        self.grid = sc.add_line_segments("/molder/grid", self._grid_segments(cp), (40, 90, 200), thickness=0.004, visible=False)
+        sv, sf = _sphere(POINT_RADIUS)
+        n = cp.shape[0] * cp.shape[1]
+        self.points = sc.add_batched_meshes_simple(
+            "/molder/points", sv, sf,
+            batched_wxyzs=np.tile([1.0, 0, 0, 0], (n, 1)), batched_positions=cp.reshape(-1, 3).astype(np.float32),
+            batched_colors=(30, 60, 220), visible=False, lod="off", cast_shadow=False, receive_shadow=False,
+        )
+        self.selected = sc.add_icosphere("/molder/selected", radius=POINT_RADIUS * 1.8, color=(230, 40, 40), visible=False)
+
+        @sc.on_click()
+        def _(event):  # molder: a click picks the nearest control point to the ray
+            if self.molder_mode.value:
+                self._guard("pick", lambda e: self._pick(np.asarray(e.ray_origin), np.asarray(e.ray_direction)))(event)
+
+    def _bind_drags(self, molder: bool) -> None:
+        """Only the nodes of the current mode take drags: a node with a drag binding
+        catches the pointer (the skin would hide the markers, hidden markers the grid)."""
+        for key, m in self.markers.items():
+            m.remove_drag_callback()
+            if not molder:
+                m.on_drag(self._marker_drags[key])
+        if hasattr(self, "points"):
+            for node in (self.points, self.face):
+                node.remove_drag_callback()
+                if molder:
+                    node.on_drag(self._molder_drag)
+
+    @staticmethod
+    def _grid_segments(cp) -> np.ndarray:
+        rows = np.stack([cp[:, :-1], cp[:, 1:]], axis=2).reshape(-1, 2, 3)
+        cols = np.stack([cp[:-1, :], cp[1:, :]], axis=2).reshape(-1, 2, 3)
+        return np.concatenate([rows, cols]).astype(np.float32)
+
+    def push_mesh(self) -> None:
+        """Send the face (and, in molder mode, the control grid) for the current state."""
+        with self.lock:
+            cp = self.state.control_points()
+            pos = self.state.mesh.evaluate(cp)[0]
+            self.face.vertices = pos.astype(np.float32)
+            if self.molder_mode.value:
+                self.grid.points = self._grid_segments(cp)
+                self.points.batched_positions = cp.reshape(-1, 3).astype(np.float32)
+                if self.state.molder.selected is not None:
+                    self.selected.position = tuple(cp[self.state.molder.selected])
+            self.server.flush()
+            self.mesh_version += 1
+            self.mesh_sent_at = time.perf_counter()
+
+    def _show_lengths(self, changed) -> None:
+        """Move markers and sliders of the zippers that changed."""
+        for key, z in changed.items():
+            self.markers[key].position = tuple(self.state.zippers.marker(key))
+            s = self.sliders.get(key)
+            if s is not None and abs(s.value - z) > 1e-9:
+                s.value = z  # programmatic: the slider's callback sees client None
+        self.pose_text.content = self._pose_text()
+
+    def marker_in_view(self, key, z=None) -> np.ndarray:
+        """(3,) where the marker of ``key`` is drawn (at length ``z``, default the current)."""
+        z = self.state.zippers.lengths[key] if z is None else z
+        return self.state.rig.marker(key, z) + ZIPPER_LIFT
+
+    def set_length(self, key, z) -> dict:
+        """Set one zipper (and its symmetric partner) and redraw; the page's entry point."""
+        with self.lock:
+            changed = self.state.zippers.set_length(key, z)
+            if changed:
+                self._show_lengths(changed)
+                self.push_mesh()
+            return changed
+
+    def _marker_drag(self, key):
+        async def on_drag(event):
+            if self.molder_mode.value:
+                return
+
+            def act(e):
+                cam = np.asarray(e.client.camera.position, dtype=np.float64) - ZIPPER_LIFT
+                end = np.asarray(e.end_position, dtype=np.float64) - ZIPPER_LIFT
+                with self.lock:
+                    changed = self.state.zippers.drag(key, cam, end - cam)
+                    if changed:
+                        self._show_lengths(changed)
+                        self.push_mesh()
+
+            self._guard("zipper drag", act)(event)
+
+        return on_drag
+
+    # -- molder ---------------------------------------------------------------------
+    def _pick(self, ray_origin, ray_dir):
+        with self.lock:
+            cp = self.state.control_points()
+            rc = self.state.molder.pick(ray_origin, ray_dir, shown=cp)
+            self.selected.position = tuple(cp[rc])
+            self.selected.visible = True
+            self.molder_text.content = self._molder_text()
+            return rc
+
+    async def _molder_drag(self, event):
+        if not self.molder_mode.value:
+            return
+
+        def act(e):
+            cam = np.asarray(e.client.camera.position, dtype=np.float64)
+            with self.lock:
+                m = self.state.molder
+                if e.phase == "start":
+                    start = np.asarray(e.start_position, dtype=np.float64)
+                    rc = self._pick(cam, start - cam)
+                    m.begin_drag(rc, camera_forward(e.client.camera.wxyz), shown=self.state.control_points())
+                elif m.dragging:
+                    m.drag(cam, np.asarray(e.end_position, dtype=np.float64) - cam)
+                    self.push_mesh()
+                    if e.phase == "end":
+                        m.end_drag()
+                        self.molder_text.content = self._molder_text()
+
+        self._guard("spline-molder drag", act)(event)
+
+    def set_molder_mode(self, on: bool) -> None:
+        with self.lock:
+            for node in (self.grid, self.points):
+                node.visible = on
+            self.selected.visible = on and self.state.molder.selected is not None
+            for key, m in self.markers.items():
+                m.visible = not on
+            self._bind_drags(molder=on)
+            self.push_mesh()
+
+    # -- camera ---------------------------------------------------------------------
+    def _apply_camera(self, cam: SphereCamera, initial: bool = False) -> None:
+        self.camera = cam
+        self._camera_set_at = time.time()
+        ic = self.server.initial_camera
+        ic.position, ic.look_at, ic.up, ic.fov = cam.position(), np.asarray(cam.target), cam.up(), np.radians(cam.fov)
+        for client in self.server.get_clients().values():
+            self.camera_to_client(client, cam)
+
+    @staticmethod
+    def camera_to_client(client, cam: SphereCamera) -> None:
+        with client.atomic():
+            client.camera.fov = float(np.radians(cam.fov))
+            client.camera.up_direction = tuple(cam.up())
+            client.camera.position = tuple(cam.position())
+            client.camera.look_at = tuple(cam.target)
+
+    def _camera_from_sliders(self, event) -> None:
+        if event.client is None:
+            return
+        self._apply_camera(self.camera.moved(rho=self.rho.value, theta=self.theta.value, phi=self.phi.value))
+
+    def _camera_moved(self, camera) -> None:
+        """The user orbited: show the new sphere coordinates (not while a slider drives)."""
+        if time.time() - self._camera_set_at < 0.5:
+            return
+        try:
+            cam = SphereCamera.looking(camera.position, self.camera.target, fov=self.camera.fov)
+        except ValueError:
+            return
+        self.camera = cam
+        self.rho.value, self.theta.value, self.phi.value = (
+            round(float(np.clip(cam.rho, self.rho.min, self.rho.max)), 3),
+            round(cam.theta, 1),
+            round(cam.phi, 1),
+        )
+
+    # -- GUI ------------------------------------------------------------------------
+    def _pose_text(self) -> str:
+        active = [f"{self.state.rig.zipper(k).label} {z:.3f}" for k, z in self.state.zippers.lengths.items() if z > 0]
+        return "**pose:** " + (", ".join(active) if active else "neutral")
+
+    def _molder_text(self) -> str:
+        m = self.state.molder
+        sel = "none" if m.selected is None else f"({m.selected[0]}, {m.selected[1]})"
+        ties = "" if m.selected is None or len(m.group(m.selected)) < 2 else f", tied with {len(m.group(m.selected)) - 1}"
+        return f"**control point:** {sel}{ties}; undo steps: {len(m._undo)}"
+
+    def _keys_text(self) -> str:
+        k = self.state.keyframes
+        lines = [f"{i + 1}. {key.frames} frames" for i, key in enumerate(k.keys)]
+        return f"**keyframes:** {len(k.keys)}, {k.n_frames} frames in all  \n" + "  \n".join(lines)
+
+    def _build_gui(self) -> None:
+        gui = self.server.gui
+        gui.configure_theme(control_width="large", dark_mode=False, show_logo=False)
+        self.status = gui.add_markdown("Drag a zipper marker along its strip.", order=1000)
+        tabs = gui.add_tab_group()
+        self._zipper_tab(tabs.add_tab("Zippers"))
+        self._keyframe_tab(tabs.add_tab("Keys"))
+        self._molder_tab(tabs.add_tab("Molder"))
+        self._camera_tab(tabs.add_tab("Camera"))
+        self._render_tab(tabs.add_tab("Render"))
+
+    def _zipper_tab(self, tab) -> None:
+        gui, st = self.server.gui, self.state
+        with tab:
+            self.pose_text = gui.add_markdown(self._pose_text())
+            self.symmetry_boxes = {}
+            for au in st.rig.action_units:
+                with gui.add_folder(f"{au.name} ({au.symmetry.name})"):
+                    for key in au.keys():
+                        s = gui.add_slider(
+                            st.rig.zipper(key).label, min=0.0, max=float(au.zipmax), step=0.001,
+                            initial_value=float(st.zippers.lengths[key]),
+                        )
+                        s.on_update(self._slider(key))
+                        self.sliders[key] = s
+                    box = gui.add_checkbox(
+                        "symmetry", initial_value=st.zippers.symmetry_on[au.name], disabled=len(au.zippers) < 2,
+                        hint="ON: both sides move together; MEDIAL AUs have one zipper",
+                    )
+                    box.on_update(self._guard("symmetry", self._symmetry(au.name)))
+                    self.symmetry_boxes[au.name] = box
+            gui.add_button("Reset zippers").on_click(self._guard("reset", lambda e: self.reset_zippers()))
+
+    def _slider(self, key):
+        def cb(event):
+            if event.client is None:  # we moved it ourselves
+                return
+            self.set_length(key, event.target.value)
+
+        return self._guard("zipper", cb)
+
+    def _symmetry(self, name):
+        def cb(event):
+            if event.client is None:
+                return
+            with self.lock:
+                changed = self.state.zippers.set_symmetry(name, event.target.value)
+                self._show_lengths(changed)
+                if changed:
+                    self.push_mesh()
+
+        return cb
+
+    def reset_zippers(self) -> None:
+        with self.lock:
+            changed = self.state.zippers.reset()
+            self._show_lengths(changed)
+            self.push_mesh()
+
+    def set_pose(self, pose) -> None:
+        with self.lock:
+            changed = self.state.zippers.set_pose(pose)
+            self._show_lengths(changed)
+            self.push_mesh()
+
+    def _keyframe_tab(self, tab) -> None:
+        gui = self.server.gui
+        with tab:
+            self.frames_in = gui.add_number("frames to next keyframe", initial_value=24, min=1, max=10000, step=1)
+            gui.add_button("Record keyframe").on_click(self._guard("record keyframe", lambda e: self.record_keyframe()))
+            gui.add_button("Delete last keyframe").on_click(self._guard("delete keyframe", lambda e: self._delete_key()))
+            self.keys_text = gui.add_markdown(self._keys_text())
+            self.scrub = gui.add_slider("frame", min=0, max=1, step=1, initial_value=0)
+            self.scrub.on_update(self._guard("scrub", self._scrubbed))
+            self.fps_in = gui.add_number("fps", initial_value=24, min=1, max=120, step=1)
+            gui.add_button("Play").on_click(self._guard("play", lambda e: self.play()))
+            gui.add_button("Stop").on_click(self._guard("stop", lambda e: self.stop_playing()))
+            self.script_path = gui.add_text("script (.scr)", initial_value="edit.scr")
+            gui.add_button("Save script").on_click(self._guard("save script", lambda e: self.save_script(self.script_path.value)))
+            gui.add_button("Load script").on_click(self._guard("load script", lambda e: self.load_script(self.script_path.value)))
+
+    def _refresh_keys(self) -> None:
+        n = self.state.keyframes.n_frames
+        self.scrub.max = max(1, n - 1)
+        self.keys_text.content = self._keys_text()
+
+    def record_keyframe(self):
+        with self.lock:
+            key = self.state.keyframes.record(self.state.zippers.pose(), int(self.frames_in.value))
+            self._refresh_keys()
+            self.scrub.value = self.state.keyframes.n_frames - 1
+            return key
+
+    def _delete_key(self) -> None:
+        with self.lock:
+            self.state.keyframes.delete_last()
+            self._refresh_keys()
+
+    def _scrubbed(self, event) -> None:
+        if event.client is None:
+            return
+        self.show_frame(int(event.target.value))
+
+    def show_frame(self, k: int, frames=None) -> None:
+        frames = self.state.keyframes.frames() if frames is None else frames
+        k = int(np.clip(k, 0, len(frames) - 1))
+        self.set_pose(frames[k])
+
+    def play(self) -> None:
+        """Play the sequence in a background thread, with the cosine motion."""
+        self.stop_playing()
+        frames = self.state.keyframes.frames()
+        fps = float(self.fps_in.value)
+        stop = threading.Event()
+
+        def loop():
+            t0 = time.perf_counter()
+            for k in range(len(frames)):
+                if stop.is_set():
+                    return
+                self.show_frame(k, frames)
+                self.scrub.value = k
+                wait = t0 + (k + 1) / fps - time.perf_counter()
+                if wait > 0:
+                    stop.wait(wait)
+
+        self._player = (stop, threading.Thread(target=self._guard("play", lambda e: loop()), daemon=True))
+        self._player[1].start()
+
+    def stop_playing(self) -> None:
+        if self._player is not None:
+            self._player[0].set()
+            self._player[1].join(timeout=2.0)
+            self._player = None
+
+    def save_script(self, text: str) -> Path:
+        from ..files.scr import write_script
+
+        path = self.workdirs.resolve(text, suffix=".scr")
+        with self.lock:
+            if not self.state.keyframes.keys:
+                raise InputError("no keyframes recorded yet; record one first")
+            script = self.state.keyframes.script()
+        write_script(path, script)
+        self.notify(None, "saved", str(path), color="green")
+        return path
+
+    def load_script(self, text: str) -> None:
+        from ..files.scr import read_script
+
+        path = self.workdirs.resolve(text, suffix=".scr", must_exist=True)
+        script = read_script(path, rig=self.state.rig)
+        with self.lock:
+            self.state.keyframes.load(script)
+            self._refresh_keys()
+            self.scrub.value = 0
+            self.show_frame(0)
+        self.notify(None, "loaded", f"{path}: {len(script.scenes)} scenes", color="green")
+
+    def _molder_tab(self, tab) -> None:
+        gui = self.server.gui
+        with tab:
+            self.molder_mode = gui.add_checkbox("spline-molder mode", initial_value=False,
+                                                hint="show the control grid; drag a point in the view plane")
+            self.molder_mode.on_update(self._guard("molder mode", lambda e: self.set_molder_mode(e.target.value)))
+            gui.add_markdown("Drag on the face or the grid: the point nearest the cursor ray moves "
+                             "at constant depth. Orbit on empty space or with the Camera tab.")
+            self.molder_text = gui.add_markdown(self._molder_text())
+            gui.add_button("Undo").on_click(self._guard("undo", lambda e: self.undo()))
+            self.mask_path = gui.add_text("mask (.spl)", initial_value="molded.spl")
+            gui.add_button("Save mask").on_click(self._guard("save mask", lambda e: self.save_mask(self.mask_path.value)))
+            gui.add_button("Load mask").on_click(self._guard("load mask", lambda e: self.load_mask(self.mask_path.value)))
+
+    def undo(self) -> bool:
+        with self.lock:
+            done = self.state.molder.undo()
+            self.molder_text.content = self._molder_text()
+            self.push_mesh()
+        if not done:
+            self.notify(None, "undo", "nothing to undo", color="yellow")
+        return done
+
+    def save_mask(self, text: str) -> Path:
+        from ..files.spl import write_spl
+
+        path = self.workdirs.resolve(text, suffix=".spl")
+        with self.lock:
+            patch = self.state.molder.molded_patch()
+        write_spl(patch, path)
+        self.notify(None, "saved", str(path), color="green")
+        return path
+
+    def load_mask(self, text: str) -> None:
+        from ..files.spl import read_spl
+
+        path = self.workdirs.resolve(text, suffix=".spl", must_exist=True)
+        patch = read_spl(path)
+        with self.lock:
+            self.state.load_mask(patch)
+            self.molder_text.content = self._molder_text()
+            self.push_mesh()
+        self.notify(None, "loaded", str(path), color="green")
+
+    def _camera_tab(self, tab) -> None:
+        gui, c = self.server.gui, self.camera
+        with tab:
+            self.rho = gui.add_slider("rho", min=0.5, max=float(max(12.0, 3 * c.rho)), step=0.01, initial_value=round(c.rho, 2))
+            self.theta = gui.add_slider("theta (deg)", min=-180.0, max=180.0, step=0.5, initial_value=0.0)
+            self.phi = gui.add_slider("phi (deg)", min=-89.0, max=89.0, step=0.5, initial_value=0.0)
+            for s in (self.rho, self.theta, self.phi):
+                s.on_update(self._guard("camera", self._camera_from_sliders))
+            gui.add_button("Front view").on_click(self._guard("camera", lambda e: self.front_view()))
+
+        @self.server.on_client_connect
+        def _(client):
+            self.camera_to_client(client, self.camera)
+            client.camera.on_update(self._camera_moved)
+
+    def front_view(self) -> None:
+        self._apply_camera(self.home)
+        self.rho.value, self.theta.value, self.phi.value = round(self.home.rho, 2), 0.0, 0.0
+
+    def _render_tab(self, tab) -> None:
+        gui = self.server.gui
+        with tab:
+            self.res_in = gui.add_dropdown("resolution", ("320x240", "640x480", "1280x960"), initial_value="320x240")
+            self.spp_in = gui.add_number("samples per pixel", initial_value=16, min=1, max=4096, step=1)
+            self.exr_path = gui.add_text("still (.exr)", initial_value="still.exr")
+            gui.add_button("Render still").on_click(self._guard("render", lambda e: self.render_still_async(e.client)))
+            self.still = gui.add_image(np.full((8, 8, 3), 200, np.uint8), label="still", visible=False)
+
+    def render_still_async(self, client) -> None:
+        """Render the current pose from the page's current view in a background thread."""
+        if self._render_thread is not None and self._render_thread.is_alive():
+            raise InputError("a still is already rendering; wait for it")
+        path = self.workdirs.resolve(self.exr_path.value, suffix=".exr")
+        w, h = (int(x) for x in self.res_in.value.split("x"))
+        spp = int(self.spp_in.value)
+        with self.lock:
+            pose = self.state.zippers.pose()
+            mask = self.state.molder.molded_patch()
+        cam = client.camera if client is not None else None
+        camera = self.camera.render_camera() if cam is None else (
+            tuple(cam.position), tuple(cam.look_at), tuple(camera_up(cam.wxyz)), float(np.degrees(cam.fov)))
+        note = client.add_notification("rendering", f"{w}x{h}, {spp} spp -> {path.name}", loading=True,
+                                       with_close_button=False) if client is not None else None
+
+        def work(_):
+            try:
+                image = self.render_still(pose, path, camera, (w, h), spp, mask)
+                self.still.image = image
+                self.still.visible = True
+                self.notify(client, "rendered", str(path), color="green")
+            finally:
+                if note is not None:
+                    note.remove()
+
+        self._render_thread = threading.Thread(target=self._guard("render", work), args=(None,), daemon=True)
+        self._render_thread.start()
+
+    def render_still(self, pose, path, camera, res, spp, mask=None) -> np.ndarray:
+        """Render with Mitsuba (``facerender.render.render_still``); returns the sRGB preview."""
+        from dataclasses import replace
+
+        from ..render import render_still
+        from .preview import srgb_preview
+
+        rig = self.state.rig if mask is None else replace(self.state.rig, mask=mask)
+        result = render_still(rig, pose, path, res=res, spp=spp, camera=camera)
+        return srgb_preview(result, path)
