@@ -83,7 +83,6 @@ def run(args) -> int:
 
     from ..lookdev.compare import make_sheet, render_name, render_pairs, write_layout
     from ..lookdev.stills import StillRenderer
-    from ..muscles import load_rig
     from ..render.pipeline import parse_res
     from ..render.scene import load_scene
     from ..render.variant import select_variant
@@ -99,10 +98,10 @@ def run(args) -> int:
     if args.columns is not None and args.columns < 1:
         raise InputError(f"--columns must be at least 1, got {args.columns}")
     load_scene(args.scene)  # a bad --scene fails before any work
-    rig = load_rig(args.rig)
     renders = args.renders or args.out.with_name(f"{args.out.stem}-renders")
     variant = select_variant(args.variant)
     stills = StillRenderer.shared(variant)
+    rig = stills.rig(args.rig)
     bar = tqdm(total=len(requests), unit="still", desc="compare", file=sys.stderr, disable=len(requests) < 2)
 
     def progress(i, req):

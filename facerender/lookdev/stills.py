@@ -96,12 +96,13 @@ class StillRenderer:
         key = (id(rig), settings)
         if self._key != key:
             self._renderer = None  # free the old scene before loading the next
+            # Held with its rig: while the entry lives the rig does, so its id is not reused.
             skin_key = (id(rig), density)
             if skin_key not in self._skins:
                 from ..skin.tessellate import tessellate
 
-                self._skins[skin_key] = tessellate(rig.mask, density)
-            self._renderer = FaceRenderer(rig, settings, skin=self._skins[skin_key], quiet=True)
+                self._skins[skin_key] = (rig, tessellate(rig.mask, density))
+            self._renderer = FaceRenderer(rig, settings, skin=self._skins[skin_key][1], quiet=True)
             self._key = key
         return self._renderer
 
