@@ -110,6 +110,12 @@ def test_update_rewrites_and_says_which(tmp_path, capsys):
     assert rc == 0 and "PASS" in out
 
 
+def test_default_manifest_from_another_folder(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    rc, out = regress(capsys, "--case", "au12", "--out", tmp_path / "out")
+    assert rc == 0 and "PASS     au12" in out, out
+
+
 def test_bad_usage_exits_2(tmp_path, capsys):
     rc, out = regress(capsys, "--manifest", tmp_path / "none.toml")
     assert rc == 2 and "no such manifest" in out

@@ -31,7 +31,14 @@ def run(args) -> int:
     from ..lookdev.regress import run_manifest
     from ..lookdev.stills import StillRenderer, read_rgba
 
-    manifest = read_manifest(args.manifest, goldens=args.goldens)
+    path = args.manifest
+    if path == DEFAULT_MANIFEST and not path.exists():
+        # Run from elsewhere than the checkout's root: the checkout's own suite.
+        from ..paths import data_dir
+
+        candidate = data_dir().parent / DEFAULT_MANIFEST
+        path = candidate if candidate.exists() else path
+    manifest = read_manifest(path, goldens=args.goldens)
     if args.case:
         unknown = [n for n in args.case if n not in {c.name for c in manifest.cases}]
         if unknown:
