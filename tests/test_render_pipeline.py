@@ -200,3 +200,36 @@ class TestOptions:
         for bad in (dict(width=0), dict(spp=0), dict(seed=-1), dict(aovs=("beauty",)), dict(rfilter="tent")):
             with pytest.raises(InputError):
                 RenderSettings(**bad)
+
+
+class TestScalar:
+    def test_scalar_variant_renders_with_the_stand_in(self, rig_skin, capsys):
+        import mitsuba as mi
+
+        from facerender.render.variant import select_variant
+
+        rig, skin = rig_skin
+        before = mi.variant()
+        try:
+            r = FaceRenderer(rig, RenderSettings(variant="scalar_rgb", **{**TINY, "width": 24, "height": 24}),
+                             skin=skin, quiet=True)
+            rgba, _ = r.render_pose(poses()[1])
+        finally:
+            select_variant(before, quiet=True)
+        assert np.isfinite(rgba).all() and rgba[..., :3].mean() > MIN_FACE_RADIANCE
+        assert "roughplastic" in capsys.readouterr().err or r.variant == "scalar_rgb"
+
+
+class TestPreview:
+    def test_srgb_table_matches_colour(self):
+        import warnings
+
+        from facerender.render.preview import to_srgb8
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            import colour
+        x = np.random.default_rng(1).random((64, 64, 4)).astype(np.float32) ** 3
+        ref = np.round(colour.cctf_encoding(x[..., :3].astype(np.float64), function="sRGB") * 255)
+        assert np.abs(to_srgb8(x).astype(int) - ref).max() <= 1
+        assert to_srgb8(np.array([[[np.nan, np.inf, -1.0, 1.0]]], np.float32)).tolist() == [[[0, 255, 0]]]

@@ -36,7 +36,6 @@ class FaceMesh:
     """
 
     def __init__(self, uv, faces, positions, normals, bsdf: dict, name: str = "face"):
-        import drjit as dr
         import mitsuba as mi
 
         uv = np.asarray(uv, np.float32)
@@ -50,12 +49,14 @@ class FaceMesh:
         self.vertex_count = n
         self.mesh = mi.Mesh(name, n, f, props=props, has_vertex_normals=True, has_vertex_texcoords=True)
         params = mi.traverse(self.mesh)
-        params["faces"] = mi.UInt32(faces.ravel())
-        params["vertex_texcoords"] = mi.Float(uv.ravel())
-        params["vertex_positions"] = mi.Float(self._flat(positions))
-        params["vertex_normals"] = mi.Float(self._flat(normals))
+        # The buffers' own types: mi.Float / mi.UInt32 in JIT variants, dynamic arrays
+        # (drjit.scalar.ArrayXf / ArrayXu) in scalar ones.
+        self._float = type(params["vertex_positions"])
+        params["faces"] = type(params["faces"])(faces.ravel())
+        params["vertex_texcoords"] = self._float(uv.ravel())
+        params["vertex_positions"] = self._float(self._flat(positions))
+        params["vertex_normals"] = self._float(self._flat(normals))
         params.update()
-        self._dr = dr
         self._mi = mi
         self._params = None
 
@@ -80,6 +81,6 @@ class FaceMesh:
         if self._params is None:
             raise RuntimeError("FaceMesh.update before attach(scene)")
         p = self._params
-        p[f"{self.name}.vertex_positions"] = self._mi.Float(self._flat(positions))
-        p[f"{self.name}.vertex_normals"] = self._mi.Float(self._flat(normals))
+        p[f"{self.name}.vertex_positions"] = self._float(self._flat(positions))
+        p[f"{self.name}.vertex_normals"] = self._float(self._flat(normals))
         p.update()

@@ -353,9 +353,11 @@ def render_still(rig, pose, out_path=None, scene: str = "studio", res=(512, 512)
 class RenderResult:
     """What :func:`render_sequence` did.
 
-    ``rendered`` / ``skipped``: frame numbers; ``timings``: seconds per frame by stage
+    ``rendered`` / ``skipped``: frame numbers; ``timings``: wall seconds per frame by stage
     (``shape``, ``upload``, ``render``, ``aov``, ``write`` (on the worker), ``wait`` (the
-    main thread blocked on the worker)) plus ``setup`` and ``previews`` totals.
+    main thread blocked on the worker)), CPU seconds (``cpu_shape``, ``cpu_upload``,
+    ``cpu_render`` (the process, all threads, during render + aov), ``cpu_write`` (the
+    worker thread)), plus ``setup`` and ``previews`` totals.
     """
 
     out: Path
@@ -455,7 +457,8 @@ def render_frames(rig, poses, out, *, settings: RenderSettings | None = None, fr
     for stale in out.glob(".frame_*.partial*"):  # a temp file left by an interrupted run
         stale.unlink()
     result = RenderResult(out=out, frames=list(todo))
-    tm = {k: [] for k in ("shape", "upload", "render", "aov", "write", "wait")}
+    tm = {k: [] for k in ("shape", "upload", "render", "aov", "write", "wait", "cpu_shape", "cpu_upload",
+                          "cpu_render", "cpu_write")}
     result.timings = tm
 
     if fmt in ("obj", "ply"):
@@ -491,13 +494,14 @@ def render_frames(rig, poses, out, *, settings: RenderSettings | None = None, fr
     tm["setup"] = time.perf_counter() - t_setup
 
     def write(k, path, rgba, attrs, layers):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.thread_time()
         write_exr(path, rgba, attrs, layers)
         if previews:
             from .preview import write_png
 
             write_png(prev_dir / frame_name(k, "png"), rgba)
         tm["write"].append(time.perf_counter() - t)
+        tm["cpu_write"].append(time.thread_time() - c)
 
     pending = []
     bar = tqdm(total=len(todo), unit="frame", disable=not progress, desc="render", file=sys.stderr)
@@ -511,15 +515,15 @@ def render_frames(rig, poses, out, *, settings: RenderSettings | None = None, fr
                     result.skipped.append(k)
                     bar.update(1)
                     continue
-                t0 = time.perf_counter()
+                c0, t0 = time.process_time(), time.perf_counter()
                 pos, nrm = renderer.shape(pose)
-                t1 = time.perf_counter()
+                c1, t1 = time.process_time(), time.perf_counter()
                 renderer.update(pos, nrm)
-                t2 = time.perf_counter()
+                c2, t2 = time.process_time(), time.perf_counter()
                 rgba = renderer.render_beauty()
                 t3 = time.perf_counter()
                 layers = renderer.render_aovs()
-                t4 = time.perf_counter()
+                c4, t4 = time.process_time(), time.perf_counter()
                 attrs = renderer.header(pose)
                 attrs.update(frame=int(k), script=script, settingsHash=fhash)
                 # Keep at most one frame queued: bounded memory, errors surface promptly.
@@ -531,6 +535,9 @@ def render_frames(rig, poses, out, *, settings: RenderSettings | None = None, fr
                 tm["upload"].append(t2 - t1)
                 tm["render"].append(t3 - t2)
                 tm["aov"].append(t4 - t3)
+                tm["cpu_shape"].append(c1 - c0)
+                tm["cpu_upload"].append(c2 - c1)
+                tm["cpu_render"].append(c4 - c2)  # all threads: Mitsuba's, and the writer's meanwhile
                 tm["wait"].append(time.perf_counter() - t5)
                 result.rendered.append(k)
                 result.files.append(path)
