@@ -636,12 +636,23 @@ class EditorApp:
         self._render_thread.start()
 
     def render_still(self, pose, path, camera, res, spp, mask=None) -> np.ndarray:
-        """Render with Mitsuba (``facerender.render.render_still``); returns the sRGB preview."""
+        """Render with Mitsuba (``facerender.render.render_still``) and write ``path``;
+        returns the sRGB 8-bit preview shown in the page."""
+        from ..render import render_still
+        from ..render.preview import to_srgb8
+
+        rig = self._rig_for(mask)
+        rgba = render_still(rig, pose, path, res=res, spp=spp, camera=camera)
+        return to_srgb8(rgba)[..., :3]
+
+    def _rig_for(self, mask):
+        """The rig with the molded mask; the same object while the mask is unchanged, so
+        the renderer keeps its loaded scene between stills."""
         from dataclasses import replace
 
-        from ..render import render_still
-        from .preview import srgb_preview
-
-        rig = self.state.rig if mask is None else replace(self.state.rig, mask=mask)
-        result = render_still(rig, pose, path, res=res, spp=spp, camera=camera)
-        return srgb_preview(result, path)
+        if mask is None or np.array_equal(mask.control_points, self.state.rig.mask.control_points):
+            return self.state.rig
+        key = np.ascontiguousarray(mask.control_points).tobytes()
+        if getattr(self, "_molded_rig", (None, None))[0] != key:
+            self._molded_rig = (key, replace(self.state.rig, mask=mask))
+        return self._molded_rig[1]
