@@ -98,6 +98,7 @@ class EditorApp:
         self.mesh_sent_at = 0.0
         self.last_error = None
         self.messages: list[str] = []
+        self.actions: dict = {}
         self._player = None
         self._render_thread = None
         self._camera_set_at = 0.0
@@ -151,6 +152,15 @@ class EditorApp:
                 self.notify(client, f"{what}: internal error", self.last_error)
 
         return run
+
+    def _button(self, label: str, what: str, fn):
+        """A button whose guarded action is also :attr:`actions` ``[label]`` (tests press
+        it without a browser)."""
+        action = self._guard(what, fn)
+        self.actions[label] = action
+        button = self.server.gui.add_button(label)
+        button.on_click(action)
+        return button
 
     # -- scene ----------------------------------------------------------------------
     def _build_scene(self, positions) -> None:
@@ -406,7 +416,7 @@ class EditorApp:
                     )
                     box.on_update(self._guard("symmetry", self._symmetry(au.name)))
                     self.symmetry_boxes[au.name] = box
-            gui.add_button("Reset zippers").on_click(self._guard("reset", lambda e: self.reset_zippers()))
+            self._button("Reset zippers", "reset", lambda e: self.reset_zippers())
 
     def _slider(self, key):
         def cb(event):
@@ -444,17 +454,17 @@ class EditorApp:
         gui = self.server.gui
         with tab:
             self.frames_in = gui.add_number("frames to next keyframe", initial_value=24, min=1, max=10000, step=1)
-            gui.add_button("Record keyframe").on_click(self._guard("record keyframe", lambda e: self.record_keyframe()))
-            gui.add_button("Delete last keyframe").on_click(self._guard("delete keyframe", lambda e: self._delete_key()))
+            self._button("Record keyframe", "record keyframe", lambda e: self.record_keyframe())
+            self._button("Delete last keyframe", "delete keyframe", lambda e: self._delete_key())
             self.keys_text = gui.add_markdown(self._keys_text())
             self.scrub = gui.add_slider("frame", min=0, max=1, step=1, initial_value=0)
             self.scrub.on_update(self._guard("scrub", self._scrubbed))
             self.fps_in = gui.add_number("fps", initial_value=24, min=1, max=120, step=1)
-            gui.add_button("Play").on_click(self._guard("play", lambda e: self.play()))
-            gui.add_button("Stop").on_click(self._guard("stop", lambda e: self.stop_playing()))
+            self._button("Play", "play", lambda e: self.play())
+            self._button("Stop", "stop", lambda e: self.stop_playing())
             self.script_path = gui.add_text("script (.scr)", initial_value="edit.scr")
-            gui.add_button("Save script").on_click(self._guard("save script", lambda e: self.save_script(self.script_path.value)))
-            gui.add_button("Load script").on_click(self._guard("load script", lambda e: self.load_script(self.script_path.value)))
+            self._button("Save script", "save script", lambda e: self.save_script(self.script_path.value))
+            self._button("Load script", "load script", lambda e: self.load_script(self.script_path.value))
 
     def _refresh_keys(self) -> None:
         n = self.state.keyframes.n_frames
@@ -543,10 +553,10 @@ class EditorApp:
             gui.add_markdown("Drag on the face or the grid: the point nearest the cursor ray moves "
                              "at constant depth. Orbit on empty space or with the Camera tab.")
             self.molder_text = gui.add_markdown(self._molder_text())
-            gui.add_button("Undo").on_click(self._guard("undo", lambda e: self.undo()))
+            self._button("Undo", "undo", lambda e: self.undo())
             self.mask_path = gui.add_text("mask (.spl)", initial_value="molded.spl")
-            gui.add_button("Save mask").on_click(self._guard("save mask", lambda e: self.save_mask(self.mask_path.value)))
-            gui.add_button("Load mask").on_click(self._guard("load mask", lambda e: self.load_mask(self.mask_path.value)))
+            self._button("Save mask", "save mask", lambda e: self.save_mask(self.mask_path.value))
+            self._button("Load mask", "load mask", lambda e: self.load_mask(self.mask_path.value))
 
     def undo(self) -> bool:
         with self.lock:
@@ -586,7 +596,7 @@ class EditorApp:
             self.phi = gui.add_slider("phi (deg)", min=-89.0, max=89.0, step=0.5, initial_value=0.0)
             for s in (self.rho, self.theta, self.phi):
                 s.on_update(self._guard("camera", self._camera_from_sliders))
-            gui.add_button("Front view").on_click(self._guard("camera", lambda e: self.front_view()))
+            self._button("Front view", "camera", lambda e: self.front_view())
 
         @self.server.on_client_connect
         def _(client):
@@ -603,7 +613,7 @@ class EditorApp:
             self.res_in = gui.add_dropdown("resolution", ("320x240", "640x480", "1280x960"), initial_value="320x240")
             self.spp_in = gui.add_number("samples per pixel", initial_value=16, min=1, max=4096, step=1)
             self.exr_path = gui.add_text("still (.exr)", initial_value="still.exr")
-            gui.add_button("Render still").on_click(self._guard("render", lambda e: self.render_still_async(e.client)))
+            self._button("Render still", "render", lambda e: self.render_still_async(getattr(e, "client", None)))
             self.still = gui.add_image(np.full((8, 8, 3), 200, np.uint8), label="still", visible=False)
 
     def render_still_async(self, client) -> None:
