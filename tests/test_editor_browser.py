@@ -2,28 +2,24 @@
 
 A zipper marker is dragged with the mouse on the canvas, at its projected screen
 position; the face mesh must change on the server and the page must show a picture.
-Bad input typed into the page must come back as a message in the page.
+In spline-molder mode a control point is dragged the same way. Bad input typed into
+the page must come back as a message in the page.
 """
 
-import shutil
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
+from facerender.editor.browser import CHROMIUM, canvas_box, mouse_drag, open_page, screen_point, wait_for
+
 pytestmark = [
     pytest.mark.slow,
     pytest.mark.skipif(not CHROMIUM.exists(), reason="needs Debian's chromium at /usr/bin/chromium (make browser)"),
 ]
-playwright = pytest.importorskip("playwright.sync_api", reason="needs the playwright package")
+pytest.importorskip("playwright.sync_api", reason="needs the playwright package")
 
-CHROMIUM_ARGS = [
-    "--no-sandbox", "--headless=new", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run",
-]
-VIEWPORT = {"width": 800, "height": 600}
+VIEWPORT = (800, 600)
 # The marker drag: AU12's right zipper (on the viewer's left, clear of the GUI panel).
 KEY = ("AU12", 1)
 TARGET_LENGTH = 0.12
@@ -31,75 +27,35 @@ TARGET_LENGTH = 0.12
 DRAG_LENGTH_TOL = 0.02
 # A blank (single-colour) screenshot has zero variance; the face and GUI give thousands.
 MIN_PIXEL_VARIANCE = 100.0
-
-
-def wait_for(cond, timeout=20.0, what="condition"):
-    t0 = time.time()
-    while time.time() - t0 < timeout:
-        value = cond()
-        if value:
-            return value
-        time.sleep(0.05)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+# The molder drag: a control point beside the right nose wing, moved up on screen.
+MOLD_POINT = (7, 5)
+MOLD_LIFT = 0.08  # mask units along the view's up
+MOLD_TOL = 0.02  # the pointer's whole pixels and the last throttled update
+DEPTH_ATOL = 1e-9  # constant depth is exact arithmetic
 
 
 @pytest.fixture(scope="module")
 def editor(tmp_path_factory):
     from facerender.cli.edit import build
 
-    work = tmp_path_factory.mktemp("work")
-    app = build(workdirs=[work], port=0, density=3000)
+    app = build(workdirs=[tmp_path_factory.mktemp("work")], port=0, density=3000)
     yield app
     app.stop()
 
 
 @pytest.fixture(scope="module")
 def page(editor):
-    with playwright.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
-        pg = browser.new_page(viewport=VIEWPORT)
-        pg.goto(editor.url)
-        client = wait_for(lambda: next(iter(editor.server.get_clients().values()), None), what="the page to connect")
-        # The page reports its camera once the editor has set it to the front view.
-        wait_for(lambda: np.allclose(client.camera.position, editor.camera.position(), atol=1e-3), what="the camera")
+    with open_page(editor, VIEWPORT) as (pg, client):
         yield pg, client
-        browser.close()
-
-
-def _screen(client, canvas_box, point):
-    from facerender.editor.app import camera_forward, camera_up
-    from facerender.editor.view import project
-
-    cam = client.camera
-    xy = project(np.asarray(point), cam.position, camera_forward(cam.wxyz), camera_up(cam.wxyz),
-                 np.degrees(cam.fov), cam.image_width, cam.image_height)
-    return canvas_box["x"] + xy[0], canvas_box["y"] + xy[1]
-
-
-def _canvas_box(pg):
-    return pg.evaluate(
-        """() => { let best = null, area = 0;
-                   for (const c of document.querySelectorAll('canvas')) {
-                     const r = c.getBoundingClientRect();
-                     if (r.width * r.height > area) { area = r.width * r.height; best = r; } }
-                   return {x: best.x, y: best.y, width: best.width, height: best.height}; }"""
-    )
 
 
 def test_drag_a_zipper_marker_changes_the_face(editor, page):
     pg, client = page
     st = editor.state
     hash0, version0 = st.mesh_hash(), editor.mesh_version
-    box = _canvas_box(pg)
-    start = _screen(client, box, editor.marker_in_view(KEY))
-    end = _screen(client, box, editor.marker_in_view(KEY, TARGET_LENGTH))
-    pg.mouse.move(*start)
-    pg.mouse.down()
-    for t in np.linspace(0.0, 1.0, 16)[1:]:
-        pg.mouse.move(start[0] + t * (end[0] - start[0]), start[1] + t * (end[1] - start[1]))
-        time.sleep(0.03)
-    time.sleep(0.2)
-    pg.mouse.up()
+    box = canvas_box(pg)
+    mouse_drag(pg, screen_point(client, box, editor.marker_in_view(KEY)),
+               screen_point(client, box, editor.marker_in_view(KEY, TARGET_LENGTH)))
     wait_for(lambda: st.zippers.lengths[KEY] > TARGET_LENGTH / 2, what="the zipper to follow the drag")
     time.sleep(0.3)  # the drag's last update
     assert st.zippers.lengths[KEY] == pytest.approx(TARGET_LENGTH, abs=DRAG_LENGTH_TOL)
@@ -120,6 +76,30 @@ def test_screenshot_is_not_blank(page, tmp_path):
     pg.screenshot(path=str(shot), timeout=60000)
     pixels = np.asarray(Image.open(shot).convert("RGB"), dtype=np.float64)
     assert pixels.var(axis=(0, 1)).mean() > MIN_PIXEL_VARIANCE
+
+
+def test_molder_drag_moves_a_point_at_constant_depth(editor, page):
+    pg, client = page
+    st = editor.state
+    editor.reset_zippers()
+    editor.molder_mode.value = True
+    editor.set_molder_mode(True)
+    time.sleep(0.5)
+    shown = st.control_points()
+    p0 = shown[MOLD_POINT].copy()
+    forward = editor.camera.forward()
+    box = canvas_box(pg)
+    goal = p0 + MOLD_LIFT * editor.camera.up()
+    mouse_drag(pg, screen_point(client, box, p0), screen_point(client, box, goal))
+    wait_for(lambda: not st.molder.dragging and st.molder.can_undo, what="the molder drag to end")
+    assert st.molder.selected in st.molder.group(MOLD_POINT)
+    p1 = st.control_points()[MOLD_POINT]
+    assert (p1 - p0) @ forward == pytest.approx(0.0, abs=DEPTH_ATOL)
+    np.testing.assert_allclose(p1, goal, atol=MOLD_TOL)
+    editor.undo()
+    np.testing.assert_array_equal(st.molder.rest, st.rig.mask.control_points)
+    editor.molder_mode.value = False
+    editor.set_molder_mode(False)
 
 
 def test_bad_path_gives_a_message_in_the_page(editor, page):
