@@ -12,7 +12,7 @@ from ..errors import InputError
 HELP = "edit expressions with zippers, keyframe scripts and mold the mask in the browser"
 
 #: Vertices of the editor's skin mesh: coarser than a render's, so a drag redraws at once.
-EDIT_DENSITY = 6000
+EDIT_DENSITY = 20_000
 
 
 def add_arguments(p):

@@ -273,19 +273,25 @@ class EditorApp:
                 self.push_mesh()
             return changed
 
+    def drag_zipper(self, key, ray_origin, ray_direction) -> dict:
+        """A marker drag: the cursor ray (in the page's world) slides ``key``'s marker
+        along its strip; the face is redrawn. Returns the zippers that changed."""
+        with self.lock:
+            # The zippers are drawn ZIPPER_LIFT in front of the mask: undo that shift.
+            changed = self.state.zippers.drag(key, np.asarray(ray_origin) - ZIPPER_LIFT, ray_direction)
+            if changed:
+                self._show_lengths(changed)
+                self.push_mesh()
+            return changed
+
     def _marker_drag(self, key):
         async def on_drag(event):
             if self.molder_mode.value:
                 return
 
             def act(e):
-                cam = np.asarray(e.client.camera.position, dtype=np.float64) - ZIPPER_LIFT
-                end = np.asarray(e.end_position, dtype=np.float64) - ZIPPER_LIFT
-                with self.lock:
-                    changed = self.state.zippers.drag(key, cam, end - cam)
-                    if changed:
-                        self._show_lengths(changed)
-                        self.push_mesh()
+                cam = np.asarray(e.client.camera.position, dtype=np.float64)
+                self.drag_zipper(key, cam, np.asarray(e.end_position, dtype=np.float64) - cam)
 
             self._guard("zipper drag", act)(event)
 
