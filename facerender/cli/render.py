@@ -18,7 +18,7 @@ def add_arguments(p):
     p.add_argument("--rig", type=Path, metavar="NAMEFILE", help="the rig's .file (default: the bundled rig)")
     p.add_argument("--scene", default=None, metavar="NAME|PATH", help="studio (default), facs, or a .toml scene")
     p.add_argument("--preset", choices=("preview", "final"), default=None,
-                   help="preview: 320x320, 12 spp, box filter; final: 1024x1024, 256 spp, Gaussian, AOVs")
+                   help="preview: 320x320, 16 spp, box filter; final: 1024x1024, 256 spp, Gaussian, AOVs")
     p.add_argument("--res", metavar="WxH", help="image size, e.g. 512x512 (overrides the preset)")
     p.add_argument("--spp", type=int, help="samples per pixel (overrides the preset)")
     p.add_argument("--seed", type=int, default=None, help="sampler seed (default 0)")

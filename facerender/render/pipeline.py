@@ -95,7 +95,7 @@ class RenderSettings:
 
 #: ``--preset``: preview (make demo: ~96 frames in a few minutes on two cores) and final.
 PRESETS = {
-    "preview": dict(width=320, height=320, spp=12, rfilter="box", max_depth=4, density=16_000),
+    "preview": dict(width=320, height=320, spp=16, rfilter="box", max_depth=4, density=16_000),
     "final": dict(width=1024, height=1024, spp=256, rfilter="gaussian", aovs=("depth", "normal", "albedo"),
                   aov_spp=16),
 }
