@@ -45,6 +45,8 @@ POINT_RADIUS = 0.018
 #: vectors lie up to 0.05 inside the skin, which would hide them. Only the drawing moves;
 #: drags are taken back into the zippers' own coordinates.
 ZIPPER_LIFT = np.array([0.0, -0.08, 0.0])
+ZIPPER_HINT = "Drag a zipper marker along its strip; orbit by dragging elsewhere."
+MOLDER_HINT = "spline-molder: drag near a control point to move it in the view plane."
 BAD_INPUT = (InputError, ValueError, OSError, UnicodeDecodeError)
 
 
@@ -337,6 +339,7 @@ class EditorApp:
                 m.visible = not on
             self._bind_drags(molder=on)
             self.push_mesh()
+            self.status.content = (MOLDER_HINT if on else ZIPPER_HINT)
 
     # -- camera ---------------------------------------------------------------------
     def _apply_camera(self, cam: SphereCamera, initial: bool = False) -> None:
@@ -394,7 +397,7 @@ class EditorApp:
     def _build_gui(self) -> None:
         gui = self.server.gui
         gui.configure_theme(control_width="large", dark_mode=False, show_logo=False)
-        self.status = gui.add_markdown("Drag a zipper marker along its strip.", order=1000)
+        self.status = gui.add_markdown(ZIPPER_HINT, order=1000)
         tabs = gui.add_tab_group()
         self._zipper_tab(tabs.add_tab("Zippers"))
         self._keyframe_tab(tabs.add_tab("Keys"))
@@ -609,9 +612,14 @@ class EditorApp:
             self.camera_to_client(client, self.camera)
             client.camera.on_update(self._camera_moved)
 
+    def set_camera(self, cam: SphereCamera) -> None:
+        """Put every page's camera at ``cam`` and show its sphere coordinates."""
+        self._apply_camera(cam)
+        self.rho.value = round(float(np.clip(cam.rho, self.rho.min, self.rho.max)), 3)
+        self.theta.value, self.phi.value = round(cam.theta, 1), round(cam.phi, 1)
+
     def front_view(self) -> None:
-        self._apply_camera(self.home)
-        self.rho.value, self.theta.value, self.phi.value = round(self.home.rho, 2), 0.0, 0.0
+        self.set_camera(self.home)
 
     def _render_tab(self, tab) -> None:
         gui = self.server.gui
