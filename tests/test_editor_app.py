@@ -146,3 +146,42 @@ def test_render_still_writes_exr_and_shows_it(app, tmp_path):
     assert (tmp_path / "work" / "smile.exr").stat().st_size > 0
     assert app.still.visible and app.still.image.shape == (240, 320, 3)
     assert app.still.image.std() > 1.0  # a picture, not a flat grey
+
+
+class TestCommand:
+    def test_serves_on_localhost_until_interrupted(self, tmp_path):
+        import signal
+        import subprocess
+        import sys
+        import time
+        import urllib.request
+
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "facerender", "edit", "--no-browser", "--port", "0", "--density", "500",
+             "--workdir", str(tmp_path)],
+            stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
+        )
+        try:
+            line = ""
+            t0 = time.time()
+            while "serving" not in line and time.time() - t0 < 60:
+                line = proc.stderr.readline()
+            assert "serving http://127.0.0.1:" in line
+            url = line.split("serving ")[1].split()[0]
+            with urllib.request.urlopen(url, timeout=10) as r:
+                assert r.status == 200 and b"<html" in r.read().lower()
+        finally:
+            proc.send_signal(signal.SIGINT)
+            rc = proc.wait(timeout=20)
+        assert rc == 130
+
+    @pytest.mark.parametrize("argv,message", [
+        (["--workdir", "/no/such/folder"], "not an existing folder"),
+        (["--port", "70000"], "--port"),
+        (["--density", "10"], "--density"),
+    ])
+    def test_bad_options_exit_2(self, argv, message, capsys):
+        from facerender.cli import main
+
+        assert main(["edit", "--no-browser", *argv]) == 2
+        assert message in capsys.readouterr().err

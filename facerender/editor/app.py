@@ -346,7 +346,7 @@ class EditorApp:
         self.camera = cam
         self._camera_set_at = time.time()
         ic = self.server.initial_camera
-        ic.position, ic.look_at, ic.up, ic.fov = cam.position(), np.asarray(cam.target), cam.up(), np.radians(cam.fov)
+        ic.position, ic.look_at, ic.up, ic.fov = cam.position(), np.asarray(cam.target), (0.0, 0.0, 1.0), np.radians(cam.fov)
         for client in self.server.get_clients().values():
             self.camera_to_client(client, cam)
 
@@ -354,7 +354,7 @@ class EditorApp:
     def camera_to_client(client, cam: SphereCamera) -> None:
         with client.atomic():
             client.camera.fov = float(np.radians(cam.fov))
-            client.camera.up_direction = tuple(cam.up())
+            client.camera.up_direction = (0.0, 0.0, 1.0)  # the orbit axis: z up, as the face
             client.camera.position = tuple(cam.position())
             client.camera.look_at = tuple(cam.target)
 
@@ -368,7 +368,7 @@ class EditorApp:
         if time.time() - self._camera_set_at < 0.5:
             return
         try:
-            cam = SphereCamera.looking(camera.position, self.camera.target, fov=self.camera.fov)
+            cam = SphereCamera.looking(camera.position, camera.look_at, fov=self.camera.fov)
         except ValueError:
             return
         self.camera = cam
