@@ -21,6 +21,8 @@ Scene tree::
 
 from __future__ import annotations
 
+import contextlib
+import io
 import threading
 import time
 import traceback
@@ -104,7 +106,9 @@ class EditorApp:
         self._player = None
         self._render_thread = None
         self._camera_set_at = 0.0
-        self.server = viser.ViserServer(host=host, port=port, label="facerender edit", verbose=verbose)
+        self._quiet = (lambda: contextlib.nullcontext()) if verbose else (lambda: contextlib.redirect_stdout(io.StringIO()))
+        with self._quiet():  # viser prints a banner of its own; the command prints one line
+            self.server = viser.ViserServer(host=host, port=port, label="facerender edit", verbose=verbose)
         self.port = self.server.get_port()
         self.host = host
         positions = state.positions()
@@ -125,7 +129,8 @@ class EditorApp:
 
     def stop(self) -> None:
         self.stop_playing()
-        self.server.stop()
+        with self._quiet():
+            self.server.stop()
 
     def notify(self, client, title: str, body: str, color: str = "red") -> None:
         """A message in the page: a notification to ``client`` (or everyone) + status line."""

@@ -78,12 +78,3 @@ class Workdirs:
         if not must_exist and not full.parent.is_dir():
             raise InputError("its folder does not exist", text)
         return full
-
-    def listing(self, suffix: str) -> list[str]:
-        """Files with ``suffix`` directly in the folders, as the page should show them."""
-        out = []
-        for i, f in enumerate(self.folders):
-            for p in sorted(f.glob(f"*{suffix}")):
-                if p.is_file():
-                    out.append(p.name if i == 0 else str(p))
-        return out
