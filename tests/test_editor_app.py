@@ -49,6 +49,7 @@ class TestFiles:
         assert app.last_error is None
         path = tmp_path / "work" / "take1.scr"
         assert [s.num_frames for s in read_script(path, rig=app.state.rig).scenes] == [6, 4]
+        assert "+4 frames: AU1R 0.150" in app.keys_text.content
         frames = app.state.keyframes.frames()
         press(app, "Delete last keyframe")
         press(app, "Load script")
@@ -128,6 +129,21 @@ class TestMolderMode:
 
 
 class TestCamera:
+    def test_set_camera_moves_pages_and_sliders(self, app):
+        cam = app.home.moved(theta=30.0, phi=-10.0, rho=3.5)
+        app.set_camera(cam)
+        assert (app.rho.value, app.theta.value, app.phi.value) == (3.5, 30.0, -10.0)
+        np.testing.assert_allclose(app.server.initial_camera.position, cam.position())
+
+    def test_orbit_in_the_page_shows_sphere_coordinates(self, app):
+        from types import SimpleNamespace
+
+        app._camera_set_at = 0.0  # no slider is driving
+        target = np.array([0.0, 0.0, -0.2])
+        moved = app.home.moved(theta=-45.0, phi=20.0, rho=4.0, target=tuple(target))
+        app._camera_moved(SimpleNamespace(position=moved.position(), look_at=target))
+        assert (app.rho.value, app.theta.value, app.phi.value) == pytest.approx((4.0, -45.0, 20.0))
+
     def test_front_view_sits_on_the_sphere(self, app):
         app.rho.value, app.theta.value = 2.0, 40.0
         press(app, "Front view")

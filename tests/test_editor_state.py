@@ -168,7 +168,7 @@ class TestKeyframes:
         assert [key.frames for key in again.keys] == [3, 4]
         assert again.frames() == frames
 
-    @pytest.mark.parametrize("frames", [0, -3, 2.5, "x"])
+    @pytest.mark.parametrize("frames", [0, -3, 2.5, "x", np.nan, np.inf, None])
     def test_bad_frame_counts(self, rig, frames):
         with pytest.raises(InputError, match="frames"):
             Keyframes(rig).record({}, frames)
@@ -179,6 +179,10 @@ class TestKeyframes:
             k.record({("AU1", 0): 0.1}, 4)
         k.record({("AU1", 0): 0.1, ("AU1", 1): 0.1}, 4)
         assert k.frames()[-1][("AU1", 1)] == 0.1
+
+    def test_whole_numbers_in_any_form(self, rig):
+        k = Keyframes(rig)
+        assert [k.record({}, f).frames for f in (3, 4.0, "5", np.int64(6))] == [3, 4, 5, 6]
 
     def test_no_keyframes_is_the_rest_face(self, rig):
         k = Keyframes(rig)

@@ -396,7 +396,13 @@ class EditorApp:
 
     def _keys_text(self) -> str:
         k = self.state.keyframes
-        lines = [f"{i + 1}. {key.frames} frames" for i, key in enumerate(k.keys)]
+        rig = self.state.rig
+
+        def moved(pose):
+            text = ", ".join(f"{rig.zipper(key).label} {z:.3f}" for key, z in pose.items() if z > 0)
+            return text or "neutral"
+
+        lines = [f"{i + 1}. +{key.frames} frames: {moved(key.pose)}" for i, key in enumerate(k.keys)]
         return f"**keyframes:** {len(k.keys)}, {k.n_frames} frames in all  \n" + "  \n".join(lines)
 
     def _build_gui(self) -> None:

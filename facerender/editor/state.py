@@ -308,11 +308,12 @@ class Keyframes:
             together).
         """
         try:
-            n = int(frames)
+            f = float(frames)
         except (TypeError, ValueError):
             raise InputError(f"frames to the next keyframe: expected a whole number, got {frames!r}") from None
-        if n < 1 or n != frames:
-            raise InputError(f"frames to the next keyframe: expected a whole number >= 1, got {frames}")
+        if not f.is_integer() or f < 1:
+            raise InputError(f"frames to the next keyframe: expected a whole number >= 1, got {frames!r}")
+        n = int(f)
         pose = self.rig.check_pose(pose)
         for au in self.rig.action_units:
             if au.symmetry == Symmetry.ON and pose[(au.name, 0)] != pose[(au.name, 1)]:
