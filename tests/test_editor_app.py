@@ -164,6 +164,10 @@ def test_render_still_writes_exr_and_shows_it(app, tmp_path):
     assert app.still.image.std() > 1.0  # a picture, not a flat grey
 
 
+def test_no_public_share_tunnel(app):
+    assert app.server.request_share_url() is None
+
+
 class TestCommand:
     def test_serves_on_localhost_until_interrupted(self, tmp_path):
         import signal

@@ -109,6 +109,8 @@ class EditorApp:
         self._quiet = (lambda: contextlib.nullcontext()) if verbose else (lambda: contextlib.redirect_stdout(io.StringIO()))
         with self._quiet():  # viser prints a banner of its own; the command prints one line
             self.server = viser.ViserServer(host=host, port=port, label="facerender edit", verbose=verbose)
+        # Never open viser's public share tunnel (a page could ask for one by message).
+        self.server.request_share_url = lambda verbose=True: None
         self.port = self.server.get_port()
         self.host = host
         positions = state.positions()
@@ -407,7 +409,8 @@ class EditorApp:
 
     def _build_gui(self) -> None:
         gui = self.server.gui
-        gui.configure_theme(control_width="large", dark_mode=False, show_logo=False)
+        # No share button: it would open a public tunnel to an editor meant for this machine.
+        gui.configure_theme(control_width="large", dark_mode=False, show_logo=False, show_share_button=False)
         self.status = gui.add_markdown(ZIPPER_HINT, order=1000)
         tabs = gui.add_tab_group()
         self._zipper_tab(tabs.add_tab("Zippers"))
