@@ -46,8 +46,9 @@ def _split(n_frames, rig, poses, skin):
     # Frame 0 compiles the kernels: leave it out of the per-frame numbers.
     per = {k: float(np.mean(tm[k][1:])) for k in tm if isinstance(tm[k], list) and len(tm[k]) > 1}
     loop = wall - tm["setup"] - tm.get("previews", 0.0)
-    per["frame"] = (loop - sum(tm[k][0] for k in ("shape", "upload", "render", "aov"))) / (n_frames - 1)
     per["previews"] = tm.get("previews", 0.0) / n_frames
+    per["frame"] = (loop - sum(tm[k][0] for k in ("shape", "upload", "render", "aov"))) / (n_frames - 1) \
+        + per["previews"]
     per["setup"] = tm["setup"]
     return per
 

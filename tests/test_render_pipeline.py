@@ -132,6 +132,11 @@ class TestSequence:
         assert layers["albedo"].shape == (40, 40, 3) and layers["depth"].max() > 0
         for name in ("preview/frame_0000.png", "preview/frame_0002.png", "contact_sheet.png", "preview.mp4"):
             assert (tmp_path / name).stat().st_size > 0, name
+        import imageio_ffmpeg
+
+        reader = imageio_ffmpeg.read_frames(str(tmp_path / "preview.mp4"))
+        assert next(reader)["size"] == (40, 40)
+        assert sum(1 for _ in reader) == 3  # streamed while rendering: every frame, in order
 
     def test_rerun_is_bit_identical(self, rig_skin, tmp_path):
         rig, skin = rig_skin

@@ -488,18 +488,18 @@ def render_frames(rig, poses, out, *, settings: RenderSettings | None = None, fr
     renderer = FaceRenderer(rig, settings, skin=skin)
     result.variant = renderer.variant
     scene_text = renderer.spec.text()
-    prev_dir = out / "preview"
+    sink = None
     if previews:
-        prev_dir.mkdir(exist_ok=True)
+        from .preview import PreviewSink
+
+        sink = PreviewSink(out, [k for k in todo if not (resume and (out / frame_name(k)).is_file())], len(poses))
     tm["setup"] = time.perf_counter() - t_setup
 
     def write(k, path, rgba, attrs, layers):
         t, c = time.perf_counter(), time.thread_time()
         write_exr(path, rgba, attrs, layers)
-        if previews:
-            from .preview import write_png
-
-            write_png(prev_dir / frame_name(k, "png"), rgba)
+        if sink is not None:
+            sink.add(k, rgba)
         tm["write"].append(time.perf_counter() - t)
         tm["cpu_write"].append(time.thread_time() - c)
 
@@ -544,18 +544,20 @@ def render_frames(rig, poses, out, *, settings: RenderSettings | None = None, fr
                 bar.update(1)
                 if on_frame is not None:
                     on_frame(k)
+        except BaseException:
+            for f in pending:  # frames handed over are finished (whole files), then stop
+                f.result()
+            if sink is not None:
+                sink.abort()
+            raise
         finally:
             t = time.perf_counter()
             for f in pending:
                 f.result()
             tm["wait"].append(time.perf_counter() - t)
             bar.close()
-    if previews:
+    if sink is not None:
         t = time.perf_counter()
-        from .preview import contact_sheet, write_mp4
-
-        pngs = sorted(prev_dir.glob("frame_*.png"))
-        contact_sheet(pngs, out / "contact_sheet.png")
-        write_mp4(pngs, out / "preview.mp4")
+        sink.finish()
         tm["previews"] = time.perf_counter() - t
     return result

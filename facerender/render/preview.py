@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["to_srgb8", "write_png", "contact_sheet", "write_mp4"]
+__all__ = ["to_srgb8", "write_png", "contact_sheet", "write_mp4", "PreviewSink"]
 
 
 def _colour():
@@ -63,22 +63,30 @@ def write_png(path, rgba: np.ndarray) -> Path:
 
 def contact_sheet(pngs, path, columns: int | None = None, thumb: int = 160) -> Path | None:
     """Tile the preview PNGs into one labelled sheet; None if there are none."""
-    from PIL import Image, ImageDraw
+    from PIL import Image
 
     pngs = [Path(p) for p in pngs]
     if not pngs:
         return None
-    columns = columns or min(len(pngs), max(1, math.ceil(math.sqrt(len(pngs) * 16 / 9))))
-    rows = math.ceil(len(pngs) / columns)
     first = Image.open(pngs[0])
     tw, th = thumb, max(1, round(thumb * first.height / first.width))
+    tiles = [(p.stem, Image.open(p).convert("RGB").resize((tw, th), Image.BILINEAR)) for p in pngs]
+    return _sheet(tiles, path, columns)
+
+
+def _sheet(tiles, path, columns: int | None = None) -> Path:
+    """Lay out ``(label, PIL image)`` tiles of one size in rows, each labelled below."""
+    from PIL import Image, ImageDraw
+
+    columns = columns or min(len(tiles), max(1, math.ceil(math.sqrt(len(tiles) * 16 / 9))))
+    rows = math.ceil(len(tiles) / columns)
+    tw, th = tiles[0][1].size
     sheet = Image.new("RGB", (columns * tw, rows * (th + 14)), (24, 24, 24))
     draw = ImageDraw.Draw(sheet)
-    for i, p in enumerate(pngs):
-        im = Image.open(p).convert("RGB").resize((tw, th), Image.LANCZOS)
+    for i, (label, im) in enumerate(tiles):
         x, y = (i % columns) * tw, (i // columns) * (th + 14)
         sheet.paste(im, (x, y))
-        draw.text((x + 3, y + th + 1), p.stem, fill=(220, 220, 220))
+        draw.text((x + 3, y + th + 1), label, fill=(220, 220, 220))
     path = Path(path)
     sheet.save(path)
     return path
@@ -107,3 +115,87 @@ def write_mp4(pngs, path, fps: int = 24) -> Path | None:
         writer.send(np.ascontiguousarray(a))
     writer.close()
     return path
+
+
+class PreviewSink:
+    """Previews made frame by frame on the writer thread, so little is left for the end.
+
+    ``add(k, rgba)`` writes ``preview/frame_NNNN.png``, keeps a thumbnail for the contact
+    sheet and feeds the MP4 encoder, which runs while the next frames render. ``finish()``
+    lays out the sheet and closes the MP4. When the frames given are not the whole
+    sequence in order (``--frames``, ``--resume``, an interrupted run), the sheet and the
+    MP4 are made from all the PNGs in the folder instead.
+
+    Parameters
+    ----------
+    out : Path
+        The render's folder (``preview/`` is made in it).
+    frames : sequence of int
+        The frames that will be added, in order.
+    count : int
+        Frames in the whole sequence.
+    """
+
+    def __init__(self, out, frames, count: int, fps: int = 24, thumb: int = 160):
+        self.out = Path(out)
+        self.dir = self.out / "preview"
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.stream = list(frames) == list(range(count))
+        self.fps, self.thumb = fps, thumb
+        self.thumbs: dict[int, object] = {}
+        self._writer = None
+        self._size = None
+
+    def png_path(self, k: int) -> Path:
+        return self.dir / f"frame_{k:04d}.png"
+
+    def add(self, k: int, rgba: np.ndarray) -> None:
+        from PIL import Image
+
+        srgb = to_srgb8(rgba)
+        path = self.png_path(k)
+        tmp = path.with_name(f".{path.name}.partial")
+        im = Image.fromarray(srgb)
+        im.save(tmp, format="PNG", compress_level=1)
+        tmp.replace(path)
+        if not self.stream:
+            return
+        th = max(1, round(self.thumb * im.height / im.width))
+        self.thumbs[k] = im.resize((self.thumb, th), Image.BILINEAR)
+        self._send(srgb)
+
+    def _send(self, srgb: np.ndarray) -> None:
+        import imageio_ffmpeg
+
+        h, w = srgb.shape[:2]
+        if self._writer is None:
+            self._size = (w + w % 2, h + h % 2)
+            self._writer = imageio_ffmpeg.write_frames(
+                str(self.out / "preview.mp4"), self._size, fps=self.fps, codec="libx264", pix_fmt_out="yuv420p",
+                quality=8, macro_block_size=1, ffmpeg_log_level="error")
+            self._writer.send(None)
+        W, H = self._size
+        if (h, w) != (H, W):
+            srgb = np.pad(srgb, ((0, H - h), (0, W - w), (0, 0)), mode="edge")
+        self._writer.send(np.ascontiguousarray(srgb))
+
+    def finish(self) -> None:
+        """Write ``contact_sheet.png`` and ``preview.mp4``."""
+        pngs = sorted(self.dir.glob("frame_*.png"))
+        complete = self.stream and len(self.thumbs) == len(pngs) and self._writer is not None
+        if self._writer is not None:
+            self._writer.close()
+            self._writer = None
+        if not complete:
+            contact_sheet(pngs, self.out / "contact_sheet.png", thumb=self.thumb)
+            write_mp4(pngs, self.out / "preview.mp4", fps=self.fps)
+            return
+        _sheet([(f"frame_{k:04d}", self.thumbs[k]) for k in sorted(self.thumbs)], self.out / "contact_sheet.png")
+
+    def abort(self) -> None:
+        """Close the encoder after an interrupted run (the MP4 is remade next time)."""
+        if self._writer is not None:
+            try:
+                self._writer.close()
+            finally:
+                self._writer = None
