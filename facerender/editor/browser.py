@@ -14,8 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .app import camera_forward, camera_up
-from .view import project
+from .view import camera_forward, camera_up, project
 
 __all__ = ["CHROMIUM", "CHROMIUM_ARGS", "open_page", "wait_for", "canvas_box", "screen_point", "mouse_drag",
            "close_notifications"]
