@@ -29,6 +29,7 @@ DRAG_LENGTH_TOL = 0.02
 MIN_PIXEL_VARIANCE = 100.0
 # The molder drag: a control point beside the right nose wing, moved up on screen.
 MOLD_POINT = (7, 5)
+CLICK_POINT = (4, 3)
 MOLD_LIFT = 0.08  # mask units along the view's up
 MOLD_TOL = 0.02  # the pointer's whole pixels and the last throttled update
 DEPTH_ATOL = 1e-9  # constant depth is exact arithmetic
@@ -86,6 +87,10 @@ def test_molder_drag_moves_a_point_at_constant_depth(editor, page):
     editor.set_molder_mode(True)
     time.sleep(0.5)
     shown = st.control_points()
+    # A click (no drag) picks the point nearest the cursor ray.
+    box = canvas_box(pg)
+    pg.mouse.click(*screen_point(client, box, shown[CLICK_POINT]))
+    wait_for(lambda: st.molder.selected in st.molder.group(CLICK_POINT), what="the click to pick a point")
     p0 = shown[MOLD_POINT].copy()
     forward = editor.camera.forward()
     box = canvas_box(pg)
