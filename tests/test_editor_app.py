@@ -63,6 +63,14 @@ class TestFiles:
         assert app.last_error and app.messages
         assert app.server.get_port() == app.port  # still serving
 
+    def test_a_jumping_script_loads_with_a_note(self, app, tmp_path):
+        (tmp_path / "work" / "jump.scr").write_text("1\n4\n1\n0 AU1 0.1 0.05\n")  # starts at 0.1, not 0
+        app.script_path.value = "jump.scr"
+        press(app, "Load script")
+        assert app.last_error is None
+        assert app.messages[-1].startswith("note:") and "jump" in app.messages[-1]
+        assert app.state.keyframes.keys[0].pose[("AU1", 0)] == pytest.approx(0.15)
+
     def test_malformed_script_names_file_and_line(self, app, tmp_path):
         (tmp_path / "work" / "bad.scr").write_text("1\n10\n1\n0 AU1 zero 0.1\n")
         app.script_path.value = "bad.scr"

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import threading
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -204,12 +205,15 @@ class Panels:
 
         path = self.workdirs.resolve(text, suffix=".scr", must_exist=True)
         script = read_script(path, rig=self.state.rig)
-        with self.lock:
+        with self.lock, warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
             self.state.keyframes.load(script)
             self._refresh_keys()
             self.scrub.value = 0
             self.show_frame(0)
         self.notify(None, "loaded", f"{path}: {len(script.scenes)} scenes", color="green")
+        for w in caught:  # e.g. moves that start away from the current length
+            self.notify(None, "note", str(w.message), color="yellow")
 
     def _molder_tab(self, tab) -> None:
         gui = self.server.gui
