@@ -73,7 +73,7 @@ def _reload(n_frames, rig, poses, skin):
             return r.scene
         face = FaceMesh(skin.uv, skin.faces, pos, nrm, skin_bsdf(variant=r.variant))
         return mi.load_dict(build_scene_dict(r.spec, face.mesh, r.eyes, camera=r.camera, width=RES, height=RES,
-                                             spp=SPP))
+                                             spp=SPP), parallel=False, optimize=False)
 
     acc = {m: dict(wall=0.0, cpu=0.0, setup_wall=0.0, setup_cpu=0.0) for m in ("inplace", "reload")}
     for p in poses[1:n_frames]:

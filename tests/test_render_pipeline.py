@@ -238,3 +238,13 @@ class TestPreview:
         ref = np.round(colour.cctf_encoding(x[..., :3].astype(np.float64), function="sRGB") * 255)
         assert np.abs(to_srgb8(x).astype(int) - ref).max() <= 1
         assert to_srgb8(np.array([[[np.nan, np.inf, -1.0, 1.0]]], np.float32)).tolist() == [[[0, 255, 0]]]
+
+
+class TestSampler:
+    @pytest.mark.parametrize("spp", [1, 2, 12, 16, 32, 35, 128, 256])
+    def test_sample_count_is_kept(self, rig_skin, spp):
+        import mitsuba as mi
+
+        from facerender.render.scene import sampler_dict
+
+        assert mi.load_dict(sampler_dict(spp)).sample_count() == spp

@@ -27,7 +27,7 @@ from .. import __version__
 from ..errors import InputError
 from .exr import is_complete, write_exr, zipper_attr
 from .mesh import FaceMesh, mesh_bounds
-from .scene import Camera, build_scene_dict, fit_camera, load_scene
+from .scene import Camera, build_scene_dict, fit_camera, load_scene, sampler_dict
 
 __all__ = ["AOVS", "PRESETS", "RenderSettings", "FaceRenderer", "RenderResult", "render_sequence",
            "render_frames", "render_still", "parse_res", "parse_frames", "frame_name"]
@@ -185,10 +185,19 @@ class FaceRenderer:
         d = build_scene_dict(self.spec, self.face.mesh, self.eyes, camera=self.camera, width=settings.width,
                              height=settings.height, spp=settings.spp, rfilter=settings.rfilter,
                              max_depth=settings.max_depth)
-        self.scene = mi.load_dict(d)
+        # Deterministic loading: on several threads (parallel) the emitters and shapes come
+        # out in a varying order, and the merging of identical objects (optimize) varies
+        # too; with them which sample goes where, so the same settings gave different
+        # noise from one load to the next (5 runs in 20 of the render tests here).
+        self.scene = mi.load_dict(d, parallel=False, optimize=False)
         self.face.attach(self.scene)
         self._sensor_params = None
         self.aov_integrator = None
+        # The scene's sampler takes the AOV pass's count too: keep it one that sampler keeps.
+        self._aov_spp = settings.aov_spp
+        if sampler_dict(settings.spp)["type"] == "multijitter":
+            while sampler_dict(self._aov_spp)["type"] != "multijitter":
+                self._aov_spp -= 1
         if settings.aovs:
             spec = ",".join(f"{name}:{AOVS[name]}" for name in settings.aovs)
             self.aov_integrator = mi.load_dict({"type": "aov", "aovs": spec})
@@ -236,7 +245,7 @@ class FaceRenderer:
         if self.aov_integrator is None:
             return {}
         mi = self._mi
-        img = np.array(mi.render(self.scene, integrator=self.aov_integrator, spp=self.settings.aov_spp,
+        img = np.array(mi.render(self.scene, integrator=self.aov_integrator, spp=self._aov_spp,
                                  seed=self.settings.seed), dtype=np.float32)
         out, i = {}, 0
         for name in self.settings.aovs:
