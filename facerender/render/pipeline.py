@@ -182,9 +182,11 @@ class FaceRenderer:
         #: The scene's own framing of the rest face (``camera`` overrides it).
         self.default_camera = fit_camera(self.spec, self.bounds, aspect)
         self.camera = _as_camera(camera) if camera is not None else self.default_camera
+        from ..skin.orifices import orifice_backings
+
         d = build_scene_dict(self.spec, self.face.mesh, self.eyes, camera=self.camera, width=settings.width,
                              height=settings.height, spp=settings.spp, rfilter=settings.rfilter,
-                             max_depth=settings.max_depth)
+                             max_depth=settings.max_depth, backings=orifice_backings(rig.mask))
         # Deterministic loading: on several threads (parallel) the emitters and shapes come
         # out in a varying order, and the merging of identical objects (optimize) varies
         # too; with them which sample goes where, so the same settings gave different

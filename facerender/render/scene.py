@@ -175,8 +175,12 @@ def sampler_dict(spp: int) -> dict:
     return {"type": kind, "sample_count": spp}
 
 
+# The inside of the mouth and nostrils: nearly black, as in a photograph.
+_CAVITY_ALBEDO = (0.02, 0.012, 0.012)
+
+
 def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: int, height: int, spp: int,
-                     rfilter: str = "box", max_depth: int | None = None) -> dict:
+                     rfilter: str = "box", max_depth: int | None = None, backings=()) -> dict:
     """The ``mi.load_dict`` dict of one look with the face and eyes in it.
 
     Parameters
@@ -186,6 +190,8 @@ def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: i
         The face mesh (:class:`~facerender.render.mesh.FaceMesh`'s ``mesh``), its BSDF set.
     eyes : iterable of EyeGlobe
         Spheres; each gets the eye material, its pole turned to look along -y.
+    backings : iterable of facerender.skin.orifices.Backing
+        Dark cards behind the mouth and nostrils (the mask is a shell).
     camera : Camera
     width, height, spp : int
     rfilter : {"box", "gaussian"}
@@ -216,6 +222,12 @@ def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: i
         c = np.asarray(eye.center, float)
         to_world = _look_at(c, c + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale(float(eye.radius))
         d[f"eye_{eye.name}"] = {"type": "sphere", "to_world": to_world, "bsdf": eye_mat}
+    for card in backings:
+        c = np.asarray(card.center, float)
+        hx, hz = card.half_size
+        tw = _look_at(c, c + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale([hx, hz, 1.0])
+        d[f"backing_{card.name}"] = {"type": "rectangle", "to_world": tw,
+                                     "bsdf": {"type": "twosided", "bsdf": diffuse_bsdf(_CAVITY_ALBEDO)}}
     # Emitters are picked in proportion to their sampling_weight: make it their power,
     # or the weak ones would take as many shadow rays as the key (4x the noise here).
     if "ambient" in data:

@@ -94,7 +94,7 @@ def conform(patch: SplinePatch, conformation: Conformation) -> SplinePatch:
     SplinePatch
         Same knots, trimming curves (parameter space) and ties; new control points and eyes.
     """
-    from .sculpt import seat_eyes
+    from .orifices import seat_eyes
 
     R, C = patch.shape
     if (R, C) != (12, 16):

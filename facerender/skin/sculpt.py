@@ -24,10 +24,10 @@ from __future__ import annotations
 import numpy as np
 
 from .bspline import basis_matrix, greville, knot_vector
-from .patch import EyeGlobe, SplinePatch, TrimCurve, enforce_ties
-from .trim import curve_points
+from .orifices import seat_eyes
+from .patch import SplinePatch, TrimCurve, enforce_ties
 
-__all__ = ["ROWS", "COLS", "FURROW_ROWS", "CREASE_COLS", "default_ties", "sculpt_default", "grid_to_uv", "seat_eyes"]
+__all__ = ["ROWS", "COLS", "FURROW_ROWS", "CREASE_COLS", "default_ties", "sculpt_default", "grid_to_uv"]
 
 ROWS, COLS = 12, 16
 #: Rows whose doubled points make the infraorbital (5) and nasolabial (8) furrows; the
@@ -147,37 +147,6 @@ def _holes(u_knots, v_knots) -> tuple:
     for name, rc in shapes.items():
         holes.append(TrimCurve(name, grid_to_uv(rc[:, 0], rc[:, 1], u_knots, v_knots)))
     return tuple(holes)
-
-
-def seat_eyes(patch: SplinePatch, depth_clearance: float = 0.006, margin: float = 0.9) -> tuple:
-    """Eye globes seated behind the eye openings of ``patch``.
-
-    Each globe is centred (in x and z) on its opening's rim, sized to ``margin`` times the
-    rim's radius, and set back so the rim lies ``depth_clearance`` in front of the sphere:
-    the lids then cover the globe's edge and never cut through it.
-    """
-    from .tessellate import SkinMesh  # noqa: F401  (documented type only)
-    from .bspline import basis_functions
-
-    eyes = []
-    P = patch.control_points
-    for hole in patch.holes:
-        if not hole.name.startswith("eye"):
-            continue
-        uv = curve_points(hole.points, np.linspace(0, 1, 64, endpoint=False), hole.order)
-        su, bu = basis_functions(patch.u_knots, uv[:, 0], 0)
-        sv, bv = basis_functions(patch.v_knots, uv[:, 1], 0)
-        rim = np.zeros((len(uv), 3))
-        for a in range(4):
-            for b in range(4):
-                rim += (bv[0][:, a] * bu[0][:, b])[:, None] * P[sv - 3 + a, su - 3 + b]
-        cx, cz = rim[:, 0].mean(), rim[:, 2].mean()
-        rho = np.hypot(rim[:, 0] - cx, rim[:, 2] - cz)
-        radius = margin * rho.max()
-        # rim point at distance rho from the axis must be radius + clearance from centre
-        cy = np.max(rim[:, 1] + np.sqrt(np.maximum((radius + depth_clearance) ** 2 - rho**2, 0.0)))
-        eyes.append(EyeGlobe(hole.name, np.array([cx, cy, cz]), float(radius)))
-    return tuple(eyes)
 
 
 def sculpt_default() -> SplinePatch:
