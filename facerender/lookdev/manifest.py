@@ -34,7 +34,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..paths import data_dir
 
-__all__ = ["Case", "Manifest", "read_manifest", "golden_path", "resolve_path", "DEFAULTS"]
+__all__ = ["Case", "Manifest", "read_manifest", "golden_path", "resolve_path", "with_changes", "DEFAULTS"]
 
 DEFAULTS = {
     "scene": "facs",
