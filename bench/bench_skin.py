@@ -1,7 +1,8 @@
 """Per-frame skin cost: re-evaluate positions and normals of the default mesh.
 
-Reports the median time of ``SkinMesh.evaluate`` (lattice fast path) against the plain
-sparse product ``B @ P`` with 16 weights a vertex, measured in the same run.
+Reports the median time of ``SkinMesh.evaluate`` (lattice fast path, float32 and float64)
+against the plain sparse product ``B @ P`` with 16 weights a vertex (float64), measured in
+the same run.
 """
 
 import time
@@ -36,11 +37,14 @@ def main():
     t_tess = time.perf_counter() - t
     P = patch.control_points
     fast = _median_ms(lambda: mesh.evaluate(P))
+    mesh64 = tessellate(patch, dtype=np.float64)
+    fast64 = _median_ms(lambda: mesh64.evaluate(P))
     B, Bu, Bv = surface_basis(patch, mesh.uv)
     flat = P.reshape(-1, 3)
     plain = _median_ms(lambda: _sparse_evaluate(B, Bu, Bv, flat))
     print(f"default mesh: {mesh.n_vertices} vertices, {len(mesh.faces)} triangles (tessellated once in {t_tess:.2f} s)")
-    print(f"evaluate positions + normals: {fast:.2f} ms/frame (median of 200)  [target <= 2 ms]")
+    print(f"evaluate positions + normals: {fast:.2f} ms/frame float32 (median of 200)  [target <= 2 ms]")
+    print(f"  the same in float64: {fast64:.2f} ms/frame (float32 {fast64 / fast:.2f}x faster)")
     print(f"plain sparse B @ P + np.cross: {plain:.2f} ms/frame  -> fast path {plain / fast:.1f}x faster")
 
 

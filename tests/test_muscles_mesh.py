@@ -30,7 +30,7 @@ def rig():
 
 @pytest.fixture(scope="module")
 def mesh(rig):
-    return tessellate(rig.mask, DENSITY)
+    return tessellate(rig.mask, DENSITY, dtype=np.float64)  # mirror checks to 1e-12
 
 
 @pytest.fixture(scope="module")

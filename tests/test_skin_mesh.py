@@ -7,7 +7,7 @@ from facerender.files.spl import read_spl
 from facerender.paths import default_mask
 from facerender.skin.tessellate import DEFAULT_DENSITY, surface_basis, tessellate
 from facerender.skin.trim import curve_points
-from tolerances import DEFAULT_MIN_VERTICES, FD_RTOL, FD_STEP, TRIM_ON_CURVE
+from tolerances import DEFAULT_MIN_VERTICES, FD_RTOL, FD_STEP, FLOAT32_ATOL, TRIM_ON_CURVE
 
 
 @pytest.fixture(scope="module")
@@ -17,7 +17,7 @@ def patch():
 
 @pytest.fixture(scope="module")
 def mesh(patch):
-    return tessellate(patch)
+    return tessellate(patch, dtype=np.float64)  # exact comparisons; float32 is tested below
 
 
 def _edges(faces):
@@ -125,6 +125,16 @@ class TestEvaluation:
         P1, _ = mesh.evaluate(patch.control_points + d)
         P2, _ = mesh.evaluate(patch.control_points + 2 * d)
         np.testing.assert_allclose(P2 - P0, 2 * (P1 - P0), atol=1e-12)
+
+    def test_float32_default_agrees_with_float64(self, mesh, patch):
+        fast = tessellate(patch)
+        assert fast.dtype == np.float32
+        P32, N32 = fast.evaluate(patch.control_points)
+        P64, N64 = mesh.evaluate(patch.control_points)
+        assert P32.dtype == np.float32
+        np.testing.assert_array_equal(fast.faces, mesh.faces)
+        np.testing.assert_allclose(P32, P64, atol=FLOAT32_ATOL)
+        np.testing.assert_allclose(N32, N64, atol=FLOAT32_ATOL)
 
     def test_density_option(self, patch):
         small = tessellate(patch, 4000)

@@ -36,5 +36,7 @@ C2_RTOL = 1e-5
 CURVATURE_JUMP_MIN = 0.05
 # How near the default mask's surface passes to the appendix landmarks (mask units).
 LANDMARK_ATOL = 0.06
+# The float32 evaluation against float64 (mask units, unit normals).
+FLOAT32_ATOL = 1e-5
 # Minimum vertex count of the default tessellation (issue: >= 40,000).
 DEFAULT_MIN_VERTICES = 40_000

@@ -65,6 +65,10 @@ class SkinMesh:
         Basis rows of the trim vertices (16 non-zeros each).
     trim_curve : (N - L,) int
         Which hole each trim vertex lies on; ``trim_t`` its curve parameter.
+
+    The basis matrices, and so :meth:`evaluate`'s results, are in the ``dtype`` given to
+    :func:`tessellate`: float32 by default (what the renderer takes; half the memory
+    traffic of float64, about 1.5x faster here), float64 for exact comparisons.
     """
 
     uv: np.ndarray
@@ -82,6 +86,11 @@ class SkinMesh:
     trim_Bv: sp.csr_matrix
     trim_curve: np.ndarray
     trim_t: np.ndarray
+
+    @property
+    def dtype(self):
+        """The precision of the per-frame evaluation (that of the basis matrices)."""
+        return self.Bu.dtype
 
     @property
     def n_vertices(self) -> int:
@@ -105,13 +114,13 @@ class SkinMesh:
 
     def _evaluate(self, control_points):
         R, C = self.grid_shape
-        P = np.ascontiguousarray(control_points, dtype=np.float64).reshape(R, C * 3)
+        P = np.ascontiguousarray(control_points, dtype=self.dtype).reshape(R, C * 3)
         nu, nv = len(self.lattice_u), len(self.lattice_v)
         L = len(self.lattice_index)
         flat = P.reshape(R * C, 3)
         # Contract the rows first (nv x R @ R x 3C), then the columns (nu x C @ C x 3nv).
         T = (self.Bv @ P).reshape(nv, C, 3)
-        positions = np.empty((self.n_vertices, 3))
+        positions = np.empty((self.n_vertices, 3), self.dtype)
         lattice = self.Bu @ T.transpose(1, 0, 2).reshape(C, nv * 3)  # (nu, nv, 3)
         np.take(lattice.reshape(nu * nv, 3), self.lattice_index, axis=0, out=positions[:L])
         positions[L:] = self.trim_B @ flat
@@ -122,7 +131,7 @@ class SkinMesh:
         n1 = Sv[2] * Su[0] - Sv[0] * Su[2]
         n2 = Sv[0] * Su[1] - Sv[1] * Su[0]
         inv = 1.0 / np.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
-        normals = np.empty((self.n_vertices, 3))
+        normals = np.empty((self.n_vertices, 3), self.dtype)
         np.multiply(n0, inv, out=normals[:, 0])
         np.multiply(n1, inv, out=normals[:, 1])
         np.multiply(n2, inv, out=normals[:, 2])
@@ -131,7 +140,7 @@ class SkinMesh:
     def evaluate_derivatives(self, control_points: np.ndarray):
         """Positions and the exact partials S_u, S_v at every vertex, each (N, 3)."""
         R, C = self.grid_shape
-        P = np.ascontiguousarray(control_points, dtype=np.float64).reshape(R, C * 3)
+        P = np.ascontiguousarray(control_points, dtype=self.dtype).reshape(R, C * 3)
         T = (self.Bv @ P).reshape(len(self.lattice_v), C, 3)
         Su, Sv = self._partials_soa(P, P.reshape(R * C, 3), T)
         return self.evaluate(control_points)[0], Su.T.copy(), Sv.T.copy()
@@ -144,7 +153,7 @@ class SkinMesh:
         Tv_soa = (self.dBv @ P).reshape(nv, C, 3).transpose(1, 2, 0).reshape(C, 3 * nv)
         out = []
         for lattice, trim in ((self.dBu @ T_soa, self.trim_Bu), (self.Bu @ Tv_soa, self.trim_Bv)):
-            a = np.empty((3, self.n_vertices))
+            a = np.empty((3, self.n_vertices), self.dtype)
             a[:, :L] = lattice.ravel().take(self._soa_index)
             a[:, L:] = (trim @ flat).T
             out.append(a)
@@ -225,7 +234,7 @@ def _lattice_size(density: int, patch: SplinePatch) -> tuple[int, int]:
     return max(nu, 8), max(nv, 8)
 
 
-def tessellate(patch: SplinePatch, density: int | None = None) -> SkinMesh:
+def tessellate(patch: SplinePatch, density: int | None = None, dtype=np.float32) -> SkinMesh:
     """Triangulate ``patch`` with about ``density`` vertices, conforming to its holes.
 
     Parameters
@@ -234,6 +243,8 @@ def tessellate(patch: SplinePatch, density: int | None = None) -> SkinMesh:
     density : int, optional
         Target vertex count (default :data:`DEFAULT_DENSITY`; the result is within a few
         percent, less the orifices).
+    dtype : numpy float type
+        Precision of the per-frame evaluation: float32 (default) or float64.
 
     Returns
     -------
@@ -301,7 +312,7 @@ def tessellate(patch: SplinePatch, density: int | None = None) -> SkinMesh:
         raise RuntimeError("triangulation added Steiner points; the trimming curves may cross")
     faces = out["triangles"][:, [0, 2, 1]].astype(np.int32)  # CCW in (u, v) -> outward (-y)
 
-    trim_B, trim_Bu, trim_Bv = surface_basis(patch, trim_uv)
+    trim_B, trim_Bu, trim_Bv = (m.astype(dtype) for m in surface_basis(patch, trim_uv))
     return SkinMesh(
         uv=uv,
         faces=faces,
@@ -309,10 +320,10 @@ def tessellate(patch: SplinePatch, density: int | None = None) -> SkinMesh:
         lattice_u=lu,
         lattice_v=lv,
         lattice_index=lattice_index,
-        Bu=basis_matrix(patch.u_knots, lu),
-        dBu=basis_matrix(patch.u_knots, lu, derivative=1),
-        Bv=basis_matrix(patch.v_knots, lv),
-        dBv=basis_matrix(patch.v_knots, lv, derivative=1),
+        Bu=basis_matrix(patch.u_knots, lu).astype(dtype),
+        dBu=basis_matrix(patch.u_knots, lu, derivative=1).astype(dtype),
+        Bv=basis_matrix(patch.v_knots, lv).astype(dtype),
+        dBv=basis_matrix(patch.v_knots, lv, derivative=1).astype(dtype),
         trim_B=trim_B,
         trim_Bu=trim_Bu,
         trim_Bv=trim_Bv,
