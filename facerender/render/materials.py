@@ -23,6 +23,9 @@ __all__ = ["SKIN", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "PUPI
 SKIN = {"kd": [0.62, 0.43, 0.36], "ks": [0.05, 0.05, 0.05], "exponent": 18.0}
 PUPIL_DEG = 9.0
 IRIS_DEG = 29.0
+#: The iris' radius in mask units. The globes are sized to their openings (generously, so
+#: raised lids never uncover their edge), so the iris' angle follows from the globe's radius.
+IRIS_RADIUS = 0.05
 SCLERA = (0.78, 0.74, 0.70)
 IRIS = (0.20, 0.12, 0.06)
 LIMBUS = (0.06, 0.04, 0.03)
@@ -38,9 +41,17 @@ def skin_bsdf(kd=None, ks=None, exponent=None, variant: str | None = None) -> di
     return {"type": "twosided", "material": bsdf_dict(p["kd"], p["ks"], p["exponent"], variant)}
 
 
-def eye_texture(iris=IRIS, height: int = 128) -> np.ndarray:
-    """The eye's albedo as a function of v = theta / pi: (height, 4, 3) float32, linear RGB."""
-    theta = (np.arange(height) + 0.5) / height * 180.0
+def iris_degrees(radius: float) -> float:
+    """The iris' angular radius on a globe of ``radius`` (IRIS_DEG on one of 0.103)."""
+    return float(np.degrees(np.arcsin(min(1.0, IRIS_RADIUS / radius))))
+
+
+def eye_texture(iris=IRIS, height: int = 128, iris_deg: float = IRIS_DEG) -> np.ndarray:
+    """The eye's albedo as a function of v = theta / pi: (height, 4, 3) float32, linear RGB.
+
+    ``iris_deg`` is the iris' angular radius; the pupil keeps its proportion to it.
+    """
+    theta = (np.arange(height) + 0.5) / height * 180.0 * IRIS_DEG / iris_deg
     rgb = np.empty((height, 3), np.float32)
     rgb[:] = SCLERA
     iris_mask = theta < IRIS_DEG
@@ -53,11 +64,15 @@ def eye_texture(iris=IRIS, height: int = 128) -> np.ndarray:
     return np.ascontiguousarray(np.repeat(rgb[:, None, :], 4, axis=1))
 
 
-def eye_bsdf(iris=IRIS) -> dict:
-    """Sclera, iris and pupil as a texture under a glossy cornea coat."""
+def eye_bsdf(iris=IRIS, radius: float | None = None) -> dict:
+    """Sclera, iris and pupil as a texture under a glossy cornea coat.
+
+    ``radius``: the globe's, to keep the iris :data:`IRIS_RADIUS` wide (None: IRIS_DEG).
+    """
     import mitsuba as mi
 
-    tex = {"type": "bitmap", "bitmap": mi.Bitmap(eye_texture(iris)), "filter_type": "bilinear",
+    deg = IRIS_DEG if radius is None else iris_degrees(radius)
+    tex = {"type": "bitmap", "bitmap": mi.Bitmap(eye_texture(iris, iris_deg=deg)), "filter_type": "bilinear",
            "wrap_mode": "clamp", "raw": True}
     return {"type": "plastic", "int_ior": 1.376, "diffuse_reflectance": tex}
 

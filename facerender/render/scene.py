@@ -217,10 +217,10 @@ def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: i
         "face": face,
     }
     iris = data.get("eyes", {}).get("iris")
-    eye_mat = eye_bsdf(iris) if iris else eye_bsdf()
     for eye in eyes:
         c = np.asarray(eye.center, float)
         to_world = _look_at(c, c + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale(float(eye.radius))
+        eye_mat = eye_bsdf(iris, eye.radius) if iris else eye_bsdf(radius=eye.radius)
         d[f"eye_{eye.name}"] = {"type": "sphere", "to_world": to_world, "bsdf": eye_mat}
     for card in backings:
         c = np.asarray(card.center, float)

@@ -41,7 +41,7 @@ def rim_points(patch: SplinePatch, hole: TrimCurve, count: int = 64) -> np.ndarr
     return rim
 
 
-def seat_eyes(patch: SplinePatch, depth_clearance: float = 0.006, margin: float = 0.9) -> tuple:
+def seat_eyes(patch: SplinePatch, depth_clearance: float = 0.006, margin: float = 1.3) -> tuple:
     """Eye globes seated behind the eye openings (holes named ``eye*``) of ``patch``.
 
     Each globe is centred (in x and z) on its opening's rim, sized to ``margin`` times the
