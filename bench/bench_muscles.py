@@ -11,17 +11,9 @@ import time
 
 import numpy as np
 
+from .timing import median_ms
+
 EXPRESSIONS = ("neutral", "1+2", "1B+2B+4", "L12", "R12C", "1+2+4+12", "4D+L12B+R12")
-
-
-def _median_ms(fn, repeat):
-    fn()
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return 1e3 * float(np.median(times))
 
 
 def _loop_reference(rig, pose):
@@ -64,11 +56,11 @@ def main(repeat: int = 200):
     for expr in EXPRESSIONS:
         pose = parse_facs(expr, rig)
         P = rig.control_points(pose)
-        parse = _median_ms(lambda: parse_facs(expr, rig), repeat)
-        cps = _median_ms(lambda: rig.control_points(pose), repeat)
-        ref = _median_ms(lambda: _loop_reference(rig, pose), max(20, repeat // 10))
-        evaluate = _median_ms(lambda: mesh.evaluate(P), repeat)
-        chain = _median_ms(lambda: mesh.evaluate(rig.control_points(parse_facs(expr, rig))), repeat)
+        parse = median_ms(lambda: parse_facs(expr, rig), repeat)
+        cps = median_ms(lambda: rig.control_points(pose), repeat)
+        ref = median_ms(lambda: _loop_reference(rig, pose), max(20, repeat // 10))
+        evaluate = median_ms(lambda: mesh.evaluate(P), repeat)
+        chain = median_ms(lambda: mesh.evaluate(rig.control_points(parse_facs(expr, rig))), repeat)
         chains.append(chain)
         print(f"{expr:<14} {parse:8.3f} {cps:12.3f} {ref:9.3f} {evaluate:8.3f} {chain:8.3f}")
     print(f"expression -> control points -> mesh: {np.median(chains):.2f} ms/pose (median over expressions)  "

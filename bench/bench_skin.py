@@ -9,15 +9,7 @@ import time
 
 import numpy as np
 
-
-def _median_ms(fn, repeat=200):
-    fn()
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return 1e3 * float(np.median(times))
+from .timing import median_ms
 
 
 def _sparse_evaluate(B, Bu, Bv, P):
@@ -36,12 +28,12 @@ def main():
     mesh = tessellate(patch)
     t_tess = time.perf_counter() - t
     P = patch.control_points
-    fast = _median_ms(lambda: mesh.evaluate(P))
+    fast = median_ms(lambda: mesh.evaluate(P))
     mesh64 = tessellate(patch, dtype=np.float64)
-    fast64 = _median_ms(lambda: mesh64.evaluate(P))
+    fast64 = median_ms(lambda: mesh64.evaluate(P))
     B, Bu, Bv = surface_basis(patch, mesh.uv)
     flat = P.reshape(-1, 3)
-    plain = _median_ms(lambda: _sparse_evaluate(B, Bu, Bv, flat))
+    plain = median_ms(lambda: _sparse_evaluate(B, Bu, Bv, flat))
     print(f"default mesh: {mesh.n_vertices} vertices, {len(mesh.faces)} triangles (tessellated once in {t_tess:.2f} s)")
     print(f"evaluate positions + normals: {fast:.2f} ms/frame float32 (median of 200)  [target <= 2 ms]")
     print(f"  the same in float64: {fast64:.2f} ms/frame (float32 {fast64 / fast:.2f}x faster)")
