@@ -12,7 +12,6 @@ import glob
 import os
 import re
 import sys
-from pathlib import Path
 
 __all__ = ["MIN_LLVM_MAJOR", "find_libllvm", "configure_llvm"]
 

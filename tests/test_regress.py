@@ -2,7 +2,6 @@
 with the case named; a missing golden is a failure; --update rewrites and says which."""
 
 import re
-import shutil
 from pathlib import Path
 
 import pytest
@@ -68,7 +67,7 @@ def test_changed_pose_fails(tmp_path, capsys, what, case):
     rc, out = regress(capsys, "--manifest", one_case_manifest(tmp_path, case), "--out", tmp_path / "out")
     assert rc == 1, out
     assert re.search(rf"FAIL\s+{re.escape(name)} .*FLIP [0-9.]+ > ", out), out
-    assert f"failed" in out and name in out.splitlines()[-1]
+    assert "failed" in out and name in out.splitlines()[-1]
     for suffix in ("render.exr", "golden.exr", "flip.png", "delta_e.png"):
         assert (tmp_path / "out" / f"{name}.{suffix}").is_file()
 

@@ -37,7 +37,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
 from ..skin.patch import EyeGlobe, SplinePatch, TrimCurve
 from .tokens import Tokens, format_float
 
