@@ -41,20 +41,11 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from ..errors import InputError
 from ..muscles.model import ActionUnit, Affector, Symmetry, Zipper
 from .mus import THESIS_GRID, format_mus, parse_mus
-from .tokens import Tokens, format_float, resolve_reference
+from .tokens import Tokens, format_float, is_number, resolve_reference
 
 __all__ = ["read_au", "write_au", "format_au"]
-
-
-def _is_float(word: str | None) -> bool:
-    try:
-        float(word)
-        return True
-    except (TypeError, ValueError):
-        return False
 
 
 def _five_line_head(tok: Tokens) -> bool:
@@ -67,7 +58,7 @@ def _five_line_head(tok: Tokens) -> bool:
         if lines[4] != lines[5] != lines[6] != lines[7] and lines[7] == lines[8] == lines[9]:
             return True
     nth = tok.peek(12)
-    return nth is not None and _is_float(nth[0])
+    return nth is not None and is_number(nth[0])
 
 
 def _name_from_file(path: Path) -> str:
@@ -137,15 +128,8 @@ def _read_side(tok, path, side, zipmax, num_aff, grid, cache) -> Zipper:
         num_mus = tok.int(f"the number of muscles of the {what}", 1)
         files, muscles = [], []
         for m in range(num_mus):
-            if tok.at_end():
-                raise tok.error(f"expected {num_mus} muscle files for the {what}, found {m}")
-            ref, line = tok.word("a muscle file")
-            if _is_float(ref):
-                raise tok.error(f"expected {num_mus} muscle files for the {what}, found {m} (then {ref!r})", line)
-            target = resolve_reference(path.parent, ref)
+            ref, target = tok.reference(path.parent, "muscle file", num_mus, m, f" for the {what}")
             if target not in cache:
-                if not target.is_file():
-                    raise InputError(f"muscle file not found: {target} (named {ref!r})", path, line)
                 cache[target] = parse_mus(Tokens(target, "muscle file"), grid)
             files.append(ref)
             muscles.append(cache[target])

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError
-from .tokens import Tokens, resolve_reference
+from .tokens import Tokens, is_number, resolve_reference
 
 __all__ = ["NameFile", "read_names", "write_names", "format_names"]
 
@@ -46,14 +46,6 @@ class NameFile:
         return [resolve_reference(self.folder, ref) for ref in self.action_units]
 
 
-def _is_number(word: str) -> bool:
-    try:
-        float(word)
-        return True
-    except ValueError:
-        return False
-
-
 def read_names(path: str | Path) -> NameFile:
     """Read a name file and check that every file it names exists.
 
@@ -66,22 +58,14 @@ def read_names(path: str | Path) -> NameFile:
     path = Path(path)
     tok = Tokens(path, "name file")
     patch, line = tok.word("the spline patch file name")
-    if _is_number(patch):
+    if is_number(patch):
         raise tok.error(f"expected the spline patch file name (.spl), got {patch!r}", line)
     if not resolve_reference(path.parent, patch).is_file():
         raise InputError(f"spline patch file not found: {resolve_reference(path.parent, patch)}", path, line)
     num = tok.int("the number of AU files", 1)
     refs = []
     for i in range(num):
-        if tok.at_end():
-            raise tok.error(f"expected {num} AU files, found {i}")
-        ref, line = tok.word("an AU file name")
-        if _is_number(ref):
-            raise tok.error(f"expected {num} AU files, found {i} (then {ref!r})", line)
-        target = resolve_reference(path.parent, ref)
-        if not target.is_file():
-            raise InputError(f"AU file not found: {target} (named {ref!r})", path, line)
-        refs.append(ref)
+        refs.append(tok.reference(path.parent, "AU file", num, i)[0])
     if not tok.at_end():
         raise tok.error(f"expected {num} AU files, found more: {tok.peek()[0]!r}")
     return NameFile(patch, tuple(refs), path.parent)

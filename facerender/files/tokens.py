@@ -19,7 +19,7 @@ from pathlib import Path, PurePosixPath
 
 from ..errors import InputError
 
-__all__ = ["Tokens", "resolve_reference", "format_float"]
+__all__ = ["Tokens", "is_number", "resolve_reference", "format_float"]
 
 
 class Tokens:
@@ -105,11 +105,38 @@ class Tokens:
     def vector(self, what: str, n: int = 3) -> tuple[float, ...]:
         return tuple(self.float(f"{what} ({'xyz'[i] if n == 3 else i})") for i in range(n))
 
+    def reference(self, folder: Path, kind: str, count: int, found: int, of: str = "") -> tuple[str, Path]:
+        """The next token as the name of a ``kind`` file, resolved and checked to exist.
+
+        It is the ``found``-th (0-based) of ``count`` such names, ``of`` saying of what
+        (``" for the left affector 1 of 2"``): a number or the end of the file in its
+        place means the list is short. Returns ``(name as written, resolved path)``.
+        """
+        expected = f"expected {count} {kind}s{of}, found {found}"
+        if self.at_end():
+            raise self.error(expected)
+        ref, line = self.word(f"a {kind} name")
+        if is_number(ref):
+            raise self.error(f"{expected} (then {ref!r})", line)
+        target = resolve_reference(folder, ref)
+        if not target.is_file():
+            raise InputError(f"{kind} not found: {target} (named {ref!r})", self.path, line)
+        return ref, target
+
     def expect_end(self, what: str) -> None:
         """InputError if anything is left after the last value of ``what``."""
         if not self.at_end():
             word, line = self.items[self.pos]
             raise self.error(f"expected the end of the {what}, got {word!r}", line)
+
+
+def is_number(word: str | None) -> bool:
+    """True when ``word`` reads as a float (a name where a number stands, or the reverse)."""
+    try:
+        float(word)
+        return True
+    except (TypeError, ValueError):
+        return False
 
 
 def resolve_reference(folder: Path, reference: str) -> Path:
