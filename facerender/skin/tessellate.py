@@ -101,32 +101,18 @@ class SkinMesh:
 
         Parameters
         ----------
-        control_points : (R, C, 3) float64
+        control_points : (R, C, 3) float
 
         Returns
         -------
-        positions : (N, 3) float64
-        normals : (N, 3) float64
+        positions : (N, 3) of :attr:`dtype`
+        normals : (N, 3) of :attr:`dtype`
             ``normalize(S_v x S_u)``: out of the face, toward the camera (-y).
         """
         with _BLAS.limit(limits=1, user_api="blas"):
-            return self._evaluate(control_points)
-
-    def _evaluate(self, control_points):
-        R, C = self.grid_shape
-        P = np.ascontiguousarray(control_points, dtype=self.dtype).reshape(R, C * 3)
-        nu, nv = len(self.lattice_u), len(self.lattice_v)
-        L = len(self.lattice_index)
-        flat = P.reshape(R * C, 3)
-        # Contract the rows first (nv x R @ R x 3C), then the columns (nu x C @ C x 3nv).
-        T = (self.Bv @ P).reshape(nv, C, 3)
-        positions = np.empty((self.n_vertices, 3), self.dtype)
-        lattice = self.Bu @ T.transpose(1, 0, 2).reshape(C, nv * 3)  # (nu, nv, 3)
-        np.take(lattice.reshape(nu * nv, 3), self.lattice_index, axis=0, out=positions[:L])
-        positions[L:] = self.trim_B @ flat
-        # The partials component-major (3, N), so the cross product runs on contiguous rows
-        # (np.cross on (N, 3) columns costs several times more at this size).
-        Su, Sv = self._partials_soa(P, flat, T)
+            positions, Su, Sv = self._evaluate(control_points)
+        # The partials are component-major (3, N), so the cross product runs on contiguous
+        # rows (np.cross on (N, 3) columns costs several times more at this size).
         n0 = Sv[1] * Su[2] - Sv[2] * Su[1]
         n1 = Sv[2] * Su[0] - Sv[0] * Su[2]
         n2 = Sv[0] * Su[1] - Sv[1] * Su[0]
@@ -139,11 +125,24 @@ class SkinMesh:
 
     def evaluate_derivatives(self, control_points: np.ndarray):
         """Positions and the exact partials S_u, S_v at every vertex, each (N, 3)."""
+        with _BLAS.limit(limits=1, user_api="blas"):
+            positions, Su, Sv = self._evaluate(control_points)
+        return positions, Su.T.copy(), Sv.T.copy()
+
+    def _evaluate(self, control_points):
+        """Positions (N, 3) and the partials S_u, S_v component-major, (3, N) each."""
         R, C = self.grid_shape
         P = np.ascontiguousarray(control_points, dtype=self.dtype).reshape(R, C * 3)
-        T = (self.Bv @ P).reshape(len(self.lattice_v), C, 3)
-        Su, Sv = self._partials_soa(P, P.reshape(R * C, 3), T)
-        return self.evaluate(control_points)[0], Su.T.copy(), Sv.T.copy()
+        nu, nv = len(self.lattice_u), len(self.lattice_v)
+        L = len(self.lattice_index)
+        flat = P.reshape(R * C, 3)
+        # Contract the rows first (nv x R @ R x 3C), then the columns (nu x C @ C x 3nv).
+        T = (self.Bv @ P).reshape(nv, C, 3)
+        positions = np.empty((self.n_vertices, 3), self.dtype)
+        lattice = self.Bu @ T.transpose(1, 0, 2).reshape(C, nv * 3)  # (nu, nv, 3)
+        np.take(lattice.reshape(nu * nv, 3), self.lattice_index, axis=0, out=positions[:L])
+        positions[L:] = self.trim_B @ flat
+        return (positions, *self._partials_soa(P, flat, T))
 
     def _partials_soa(self, P, flat, T):
         C = self.grid_shape[1]
