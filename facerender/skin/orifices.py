@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bspline import basis_functions
 from .patch import EyeGlobe, SplinePatch, TrimCurve
+from .tessellate import surface_basis
 from .trim import curve_points
 
 __all__ = ["Backing", "rim_points", "seat_eyes", "orifice_backings"]
@@ -31,14 +31,8 @@ class Backing:
 def rim_points(patch: SplinePatch, hole: TrimCurve, count: int = 64) -> np.ndarray:
     """(count, 3) float64: the rest surface along ``hole``'s trimming curve."""
     uv = curve_points(hole.points, np.linspace(0, 1, count, endpoint=False), hole.order)
-    su, bu = basis_functions(patch.u_knots, uv[:, 0], 0)
-    sv, bv = basis_functions(patch.v_knots, uv[:, 1], 0)
-    P = patch.control_points
-    rim = np.zeros((len(uv), 3))
-    for a in range(4):
-        for b in range(4):
-            rim += (bv[0][:, a] * bu[0][:, b])[:, None] * P[sv - 3 + a, su - 3 + b]
-    return rim
+    B, _, _ = surface_basis(patch, uv)
+    return B @ patch.control_points.reshape(-1, 3)
 
 
 def seat_eyes(patch: SplinePatch, depth_clearance: float = 0.006, margin: float = 1.3) -> tuple:
