@@ -49,14 +49,13 @@ def run(args) -> int:
         write_mesh(args.out, positions, normals, skin.uv, skin.faces)
         print(f"wrote {args.out} ({skin.n_vertices} vertices, {len(skin.faces)} triangles)")
         return 0
-    from ..render.pipeline import parse_res, render_still
+    from ..render.pipeline import render_still
     from ..render.variant import select_variant
 
-    res = parse_res(args.res)
-    if args.spp < 1:
-        raise InputError(f"--spp must be at least 1, got {args.spp}")
+    # render_still checks --res, --spp, --seed and the AOV names (RenderSettings).
     aovs = tuple(a for a in (args.aov or "").split(",") if a)
     select_variant(args.variant)
-    render_still(rig, pose, args.out, scene=args.scene, res=res, spp=args.spp, seed=args.seed, aovs=aovs, quiet=False)
+    render_still(rig, pose, args.out, scene=args.scene, res=args.res, spp=args.spp, seed=args.seed, aovs=aovs,
+                 quiet=False)
     print(f"wrote {args.out}")
     return 0
