@@ -28,7 +28,16 @@ demo: setup
 test: setup browser
 	$(BIN)/python -m pytest -q
 
-bench: setup
+# The Cycles comparison (bench/bench_cycles.py) runs Blender's bpy 4.5 in its own venv: bpy
+# pins numpy < 2, which our colour-science does not take. pyoidn: the bench's denoised rows.
+CYCLES := .venv-cycles
+$(CYCLES)/.installed:
+	test -x $(CYCLES)/bin/python || $(PY) -m venv $(CYCLES)
+	$(CYCLES)/bin/python -m pip install --quiet 'bpy>=4.5,<4.6'
+	touch $@
+
+bench: setup $(CYCLES)/.installed
+	$(BIN)/python -m pip install --quiet -e '.[bench]'
 	$(BIN)/python -m bench
 
 clean:

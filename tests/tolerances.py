@@ -40,3 +40,13 @@ LANDMARK_ATOL = 0.06
 FLOAT32_ATOL = 1e-5
 # Minimum vertex count of the default tessellation (issue: >= 40,000).
 DEFAULT_MIN_VERTICES = 40_000
+
+# --- the facepath integrator (tests/test_render_integrator.py) ----------------------
+# Its image against path's at 512 spp each: the whole frame's mean, and the worst 8x8
+# block (relative): a light missed or counted twice moves a block by >= 5 %.
+INTEGRATOR_MEAN_RTOL = 0.005
+INTEGRATOR_BLOCK_RTOL = 0.03
+# Noise between seeds at 16 spp: path's over facepath's at least this (measured 2.2 at 256x256).
+INTEGRATOR_NOISE_GAIN = 1.5
+# With one light facepath is path sample for sample: float32 rounding of another op order.
+INTEGRATOR_SAME_RTOL = 1e-5
