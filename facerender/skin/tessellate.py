@@ -233,17 +233,25 @@ def _lattice_size(density: int, patch: SplinePatch) -> tuple[int, int]:
     return max(nu, 8), max(nv, 8)
 
 
-def tessellate(patch: SplinePatch, density: int | None = None, dtype=np.float32) -> SkinMesh:
+def tessellate(patch: SplinePatch, density: int | None = None, dtype=np.float32, *,
+               pixels_per_unit: float | None = None, tolerance_px: float | None = None) -> SkinMesh:
     """Triangulate ``patch`` with about ``density`` vertices, conforming to its holes.
 
     Parameters
     ----------
     patch : SplinePatch
     density : int, optional
-        Target vertex count (default :data:`DEFAULT_DENSITY`; the result is within a few
-        percent, less the orifices).
+        Target vertex count of the lattice (default :data:`DEFAULT_DENSITY`; the result is
+        within a few percent, less the orifices).
     dtype : numpy float type
         Precision of the per-frame evaluation: float32 (default) or float64.
+    pixels_per_unit : float, optional
+        The face's screen size (pixels per mask unit, :func:`~facerender.skin.adaptive.pixels_per_unit`).
+        Given, the tessellation is adaptive: of the lattice it keeps the points that the
+        curvature at this scale needs (:mod:`facerender.skin.adaptive`), every trim and
+        border vertex stays. None: the uniform lattice.
+    tolerance_px : float, optional
+        The adaptive chord tolerance on screen (default ``adaptive.TOLERANCE_PX``).
 
     Returns
     -------
@@ -260,7 +268,7 @@ def tessellate(patch: SplinePatch, density: int | None = None, dtype=np.float32)
     lat_uv = np.stack([lu[I.ravel()], lv[J.ravel()]], axis=1)
     keep = np.ones(len(lat_uv), dtype=bool)
 
-    trim_uv, trim_curve, trim_t, segments, hole_seeds = [], [], [], [], []
+    trim_uv, trim_curve, trim_t, segments, hole_seeds, trim_steps = [], [], [], [], [], []
     offset = 0
     for h, hole in enumerate(patch.holes):
         t, pts = sample_curve(hole.points, spacing=1.0, scale=scale, order=hole.order)
@@ -281,7 +289,14 @@ def tessellate(patch: SplinePatch, density: int | None = None, dtype=np.float32)
         trim_t.append(t)
         segments.append(np.stack([np.arange(m), (np.arange(m) + 1) % m], axis=1) + offset)
         hole_seeds.append(poly.mean(axis=0))
+        trim_steps.append(poly)
         offset += m
+    if pixels_per_unit is not None:
+        from .adaptive import adaptive_keep, required_spacing
+
+        spacing = required_spacing(patch, lu, lv, float(pixels_per_unit), tolerance_px,
+                                   trim_points=np.concatenate(trim_steps) if trim_steps else None)
+        keep &= adaptive_keep(spacing).ravel()
 
     lattice_index = np.flatnonzero(keep)
     L = len(lattice_index)
