@@ -2,18 +2,37 @@
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import numpy as np
 
 from facerender.files.au import read_au
-from facerender.muscles.model import ActionUnit, Affector, Muscle, Rig, Symmetry, Zipper
+from facerender.muscles import ActionUnit, Affector, Muscle, Rig, Symmetry, Zipper
 from facerender.paths import data_dir
 from facerender.skin import SplinePatch
 
 RIG_DIR = data_dir() / "rig"
 TEST_DATA = Path(__file__).resolve().parent / "data"
 THESIS_AUS = ("au1.au", "au2.au", "au4.au", "au12.au")
+
+
+def rig_file(name: str) -> Path:
+    """The bundled rig's file called ``name`` (``au1.au``, ``AU1L_0.mus``), in whichever
+    Action Unit's folder it lives (data/rig/auN/)."""
+    (found,) = [p for p in RIG_DIR.rglob(name) if p.is_file()]
+    return found
+
+
+def flat_rig_copy(folder: Path) -> Path:
+    """The bundled rig copied into ``folder`` in the legacy flat layout (every .au and .mus
+    side by side, a face.file naming ``au1.au`` ...), as round one shipped it."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for f in RIG_DIR.rglob("*"):
+        if f.is_file() and f.suffix in (".au", ".mus"):
+            shutil.copy(f, folder / f.name)
+    (folder / "face.file").write_text("../masks/default.spl\n4\nau1.au\nau2.au\nau4.au\nau12.au\n")
+    return folder
 
 
 def flat_patch(rows: int = 12, cols: int = 16, ties=()) -> SplinePatch:
@@ -31,7 +50,7 @@ def flat_patch(rows: int = 12, cols: int = 16, ties=()) -> SplinePatch:
 
 
 def thesis_action_units() -> list[ActionUnit]:
-    return [read_au(RIG_DIR / name) for name in THESIS_AUS]
+    return [read_au(rig_file(name)) for name in THESIS_AUS]
 
 
 def simple_au(name: str, moves, zipmax: float = 0.2, symmetry=Symmetry.OFF) -> ActionUnit:

@@ -10,7 +10,7 @@ from facerender.errors import InputError
 from facerender.files.au import format_au, read_au, write_au
 from facerender.files.tokens import resolve_reference
 from facerender.muscles.model import Symmetry
-from muscle_fixtures import RIG_DIR, TEST_DATA, THESIS_AUS
+from muscle_fixtures import RIG_DIR, TEST_DATA, THESIS_AUS, flat_rig_copy, rig_file
 
 
 def validate(path, capsys) -> tuple[int, str]:
@@ -20,7 +20,7 @@ def validate(path, capsys) -> tuple[int, str]:
 
 def copy_rig(tmp_path: Path) -> Path:
     folder = tmp_path / "rig"
-    shutil.copytree(RIG_DIR, folder)
+    flat_rig_copy(folder)
     return folder
 
 
@@ -29,7 +29,7 @@ class TestAppendixFiles:
         ("au1.au", "AU1", 0.2, 2), ("au2.au", "AU2", 0.258, 1), ("au4.au", "AU4", 0.185, 3), ("au12.au", "AU12", 0.2, 2),
     ])
     def test_four_line_heads(self, name, number, zipmax, n_aff):
-        au = read_au(RIG_DIR / name)
+        au = read_au(rig_file(name))
         assert au.name == number  # from the file name; the "1" is the placeholder
         assert au.symmetry == Symmetry.OFF  # no symmetry line: OFF, as section 5.3 sets AU2
         assert au.zipmax == zipmax
@@ -37,24 +37,24 @@ class TestAppendixFiles:
         assert [z.label for z in au.zippers] == [f"{number}L", f"{number}R"]
 
     def test_values_as_printed(self):
-        au4 = read_au(RIG_DIR / "au4.au")
+        au4 = read_au(rig_file("au4.au"))
         assert au4.color == (1.0, 1.0, 0.0)
         assert au4.zippers[1].origin == (-0.066, -0.1045, -0.0548)  # printed "-.1045"
         assert au4.zippers[1].label_pos == (0.0, 0.2)
         assert [(a.lmin, a.lmax) for a in au4.zippers[0].affectors] == [(0.0, 0.185), (0.037, 0.185), (0.0925, 0.185)]
         assert au4.zippers[0].affectors[2].files == ("data/AU4L_4.mus",)
         assert au4.zippers[0].affectors[2].muscles[0].points == ((3, 11), (2, 11))
-        au1 = read_au(RIG_DIR / "au1.au")
+        au1 = read_au(rig_file("au1.au"))
         # AU1L_1 serves both affectors; the unnamed AU1L.mus is used by none
         assert au1.zippers[0].affectors[0].muscles[1] is au1.zippers[0].affectors[1].muscles[0]
         assert all("AU1L.mus" not in f for a in au1.zippers[0].affectors for f in a.files)
-        au2 = read_au(RIG_DIR / "au2.au")
+        au2 = read_au(rig_file("au2.au"))
         assert au2.zippers[0].affectors[0].files == ("AU2L.mus",)  # printed without data/
         assert au2.zippers[0].affectors[0].muscles[0].direction == (0.0, 0.008, 0.9908)
 
     @pytest.mark.parametrize("name", THESIS_AUS)
     def test_write_reads_back_identically(self, tmp_path, name):
-        au = read_au(RIG_DIR / name)
+        au = read_au(rig_file(name))
         out = tmp_path / name
         write_au(out, au)
         again = read_au(out)
@@ -68,19 +68,19 @@ class TestAppendixFiles:
     def test_head_shape_without_line_layout(self, tmp_path, layout):
         folder = copy_rig(tmp_path)
         for name in ("au1.au", "au12.au"):
-            words = (RIG_DIR / name).read_text().split()
+            words = (rig_file(name)).read_text().split()
             (folder / name).write_text(" ".join(words) if layout == "one line" else "\n".join(words))
-            assert read_au(folder / name) == read_au(RIG_DIR / name)
-            five = format_au(read_au(RIG_DIR / name)).split()
+            assert read_au(folder / name) == read_au(rig_file(name))
+            five = format_au(read_au(rig_file(name))).split()
             (folder / name).write_text(" ".join(five) if layout == "one line" else "\n".join(five))
-            assert read_au(folder / name) == read_au(RIG_DIR / name)
+            assert read_au(folder / name) == read_au(rig_file(name))
 
     def test_five_line_medial_with_comments(self):
         au = read_au(TEST_DATA / "au17.au")
         assert (au.name, au.symmetry, au.zipmax, len(au.zippers)) == ("AU17", Symmetry.MEDIAL, 0.1, 1)
 
     def test_validate_accepts_every_shipped_file(self, capsys):
-        files = sorted(RIG_DIR.glob("*.au")) + sorted(RIG_DIR.glob("*.mus")) + [RIG_DIR / "face.file"]
+        files = sorted(RIG_DIR.rglob("*.au")) + sorted(RIG_DIR.rglob("*.mus")) + [rig_file("face.file")]
         assert cli_main(["validate", *map(str, files)]) == 0
         assert len(capsys.readouterr().out.splitlines()) == len(files) == 4 + 28 + 1
 
@@ -136,10 +136,10 @@ class TestMalformed:
         self.check(path, 15, "expected 0 <= lmin <= lmax <= zipmax", capsys)
 
     def test_symmetry_out_of_range(self, tmp_path, capsys):
-        au = read_au(RIG_DIR / "au2.au")
+        au = read_au(rig_file("au2.au"))
         path = tmp_path / "au2.au"
         path.write_text(format_au(au).replace("\n0\n", "\n5\n", 1))
-        shutil.copy(RIG_DIR / "AU2L.mus", tmp_path)
+        shutil.copy(rig_file("AU2L.mus"), tmp_path)
         self.check(path, 3, "expected symmetry (OFF = 0, ON = 1, MEDIAL = 2) in 0..2, got 5", capsys)
 
     def test_trailing_values(self, tmp_path, capsys):

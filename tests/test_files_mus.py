@@ -5,9 +5,9 @@ import pytest
 from facerender.cli import main as cli_main
 from facerender.errors import InputError
 from facerender.files.mus import format_mus, read_mus, write_mus
-from muscle_fixtures import RIG_DIR
+from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
-MUSCLE_FILES = sorted(p.name for p in RIG_DIR.glob("*.mus"))
+MUSCLE_FILES = sorted(p.name for p in RIG_DIR.rglob("*.mus"))
 
 
 def test_all_printed_muscle_files_ship():
@@ -21,7 +21,7 @@ def test_all_printed_muscle_files_ship():
 
 @pytest.mark.parametrize("name", MUSCLE_FILES)
 def test_reads_writes_reads_back(tmp_path, name):
-    muscle = read_mus(RIG_DIR / name)
+    muscle = read_mus(rig_file(name))
     assert 1 <= len(muscle.points) <= 10
     write_mus(tmp_path / name, muscle)
     assert read_mus(tmp_path / name) == muscle
@@ -29,10 +29,10 @@ def test_reads_writes_reads_back(tmp_path, name):
 
 
 def test_values_as_printed():
-    m = read_mus(RIG_DIR / "AU4L_4.mus")
+    m = read_mus(rig_file("AU4L_4.mus"))
     assert (m.direction, m.mobility, m.points) == ((-1.5, 0.0, -1.75), 0.8, ((3, 11), (2, 11)))
     # the unnamed block before "AU1L_0.mus" (OCR: "AUIL") is AU1L.mus
-    assert read_mus(RIG_DIR / "AU1L.mus") == read_mus(RIG_DIR / "AU1L_0.mus")
+    assert read_mus(rig_file("AU1L.mus")) == read_mus(rig_file("AU1L_0.mus"))
 
 
 def test_grid_is_the_masks(tmp_path):

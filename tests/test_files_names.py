@@ -7,15 +7,15 @@ import pytest
 from facerender.cli import main as cli_main
 from facerender.files.names import NameFile, read_names, write_names
 from facerender.paths import default_mask, default_rig
-from muscle_fixtures import RIG_DIR
+from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
 
 def test_default_rig_lists_the_mask_and_four_aus():
     names = read_names(default_rig())
     assert names.patch == "../masks/default.spl"
-    assert names.action_units == ("au1.au", "au2.au", "au4.au", "au12.au")
+    assert names.action_units == ("au1/au1.au", "au2/au2.au", "au4/au4.au", "au12/au12.au")
     assert names.patch_path().resolve() == default_mask().resolve()
-    assert [p.name for p in names.au_paths()] == list(names.action_units)
+    assert [p.relative_to(RIG_DIR).as_posix() for p in names.au_paths()] == list(names.action_units)
 
 
 def test_write_reads_back(tmp_path):
@@ -32,14 +32,14 @@ def test_thesis_layout_with_data_prefix(tmp_path):
     # like f1.file: data/goodwife.spl, then data/au4.au ...: "data/" is the working folder
     shutil.copy(default_mask(), tmp_path / "goodwife.spl")
     for name in ("au4.au", "AU4L_0.mus"):
-        shutil.copy(RIG_DIR / name, tmp_path)
+        shutil.copy(rig_file(name), tmp_path)
     (tmp_path / "f1.file").write_text("data/goodwife.spl\n1\ndata/au4.au\n")
     names = read_names(tmp_path / "f1.file")
     assert names.patch_path() == tmp_path / "goodwife.spl" and names.au_paths() == [tmp_path / "au4.au"]
 
 
 def test_several_names_a_line(tmp_path):
-    shutil.copytree(RIG_DIR, tmp_path / "rig")
+    flat_rig_copy(tmp_path / "rig")
     (tmp_path / "masks").mkdir()
     shutil.copy(default_mask(), tmp_path / "masks")
     (tmp_path / "rig" / "two.file").write_text("# two AUs\n../masks/default.spl 2\nau1.au au2.au\n")
@@ -57,7 +57,7 @@ def test_several_names_a_line(tmp_path):
 ])
 def test_malformed(tmp_path, capsys, text, line, message):
     folder = tmp_path / "rig"
-    shutil.copytree(RIG_DIR, folder)
+    flat_rig_copy(folder)
     (tmp_path / "masks").mkdir()
     shutil.copy(default_mask(), tmp_path / "masks")
     path = folder / "bad.file"

@@ -5,9 +5,9 @@ import shutil
 import pytest
 
 from facerender.errors import InputError
-from facerender.muscles import load_rig
+from facerender.files.rig import load_rig
 from facerender.paths import default_mask, default_rig
-from muscle_fixtures import RIG_DIR
+from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
 
 def test_default_rig():
@@ -20,7 +20,7 @@ def test_default_rig():
 
 @pytest.fixture
 def rig_copy(tmp_path):
-    shutil.copytree(RIG_DIR, tmp_path / "rig")
+    flat_rig_copy(tmp_path / "rig")
     (tmp_path / "masks").mkdir()
     shutil.copy(default_mask(), tmp_path / "masks")
     return tmp_path / "rig"
@@ -45,3 +45,12 @@ def test_bad_mask_reported_in_the_mask(rig_copy):
     spl.write_text(spl.read_text().replace("grid 12 16", "grid 12 x"))
     with pytest.raises(InputError, match=r"default\.spl:\d+: expected an integer for columns, got 'x'"):
         load_rig(rig_copy / "face.file")
+
+
+def test_one_folder_per_au_and_the_legacy_flat_layout_read_alike(tmp_path):
+    """data/rig/auN/ holds each AU with its muscles; round one's flat folder still reads."""
+    assert sorted(p.parent.name for p in RIG_DIR.glob("*/*.au")) == ["au1", "au12", "au2", "au4"]
+    (tmp_path / "masks").mkdir()
+    shutil.copy(default_mask(), tmp_path / "masks")
+    flat = load_rig(flat_rig_copy(tmp_path / "flat") / "face.file")
+    assert flat.action_units == load_rig().action_units
