@@ -10,7 +10,20 @@ import numpy as np
 
 from .bspline import M_S
 
-__all__ = ["curve_points", "sample_curve", "point_in_polygon"]
+__all__ = ["curve_points", "sample_curve", "point_in_polygon", "check_trims", "TRIM_BORDER_MARGIN", "TRIM_MIN_GAP",
+           "TRIM_MIN_AREA"]
+
+#: A trimming curve keeps this far (in u and v) from the patch's border: the border's
+#: lattice points must stay, or the surface would lose its edge.
+TRIM_BORDER_MARGIN = 0.02
+#: Two trimming curves keep at least this far apart (in (u, v)).
+TRIM_MIN_GAP = 0.01
+#: The smallest opening a trimming curve may cut, in (u, v) area (the default mask's
+#: nostrils are 9.5e-4).
+TRIM_MIN_AREA = 1e-4
+# Samples per curve for the checks: the default mask's curves turn by less than 2 degrees
+# between samples, so a crossing is found unless it is thinner than that.
+_CHECK_SAMPLES = 256
 
 _M_LINEAR = np.array([[-1.0, 1.0], [1.0, 0.0]])
 
@@ -70,3 +83,74 @@ def point_in_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         xc = x0 + (y - y0) * (x1 - x0) / (y1 - y0)
     return np.logical_and(crosses, x < xc).sum(axis=1) % 2 == 1
+
+
+def _segments_cross(a0, a1, b0, b1) -> np.ndarray:
+    """(n, m) bool: segment a_i properly crosses segment b_j (shared end points do not)."""
+
+    def orient(p, q, r):
+        return np.sign((q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0]))
+
+    A0, A1 = a0[:, None], a1[:, None]
+    B0, B1 = b0[None, :], b1[None, :]
+    d1, d2 = orient(A0, A1, B0), orient(A0, A1, B1)
+    d3, d4 = orient(B0, B1, A0), orient(B0, B1, A1)
+    return (d1 * d2 < 0) & (d3 * d4 < 0)
+
+
+def _fail(hole, message):
+    from ..errors import InputError
+
+    path, line = getattr(hole, "where", (None, None))
+    return InputError(f"hole {hole.name}: {message}", path, line)
+
+
+def check_trims(holes) -> None:
+    """Check that trimming curves cut clean openings; InputError at the curve's line.
+
+    Each curve must be simple (it does not cross itself), enclose at least
+    :data:`TRIM_MIN_AREA`, keep :data:`TRIM_BORDER_MARGIN` from the patch border, and keep
+    :data:`TRIM_MIN_GAP` from every other curve without lying inside it. A mask that
+    passes tessellates at every density (:func:`facerender.skin.tessellate.tessellate`).
+
+    Parameters
+    ----------
+    holes : iterable of facerender.skin.patch.TrimCurve
+        ``hole.where`` (path, line) locates the error.
+    """
+    t = np.linspace(0.0, 1.0, _CHECK_SAMPLES, endpoint=False)
+    polys = []
+    for hole in holes:
+        pts = np.asarray(hole.points, dtype=np.float64)
+        if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 3 or not np.all(np.isfinite(pts)):
+            raise _fail(hole, "expected at least 3 finite (u, v) points")
+        c = curve_points(pts, t, hole.order)
+        lo, hi = c.min(axis=0), c.max(axis=0)
+        if lo.min() < TRIM_BORDER_MARGIN or hi.max() > 1.0 - TRIM_BORDER_MARGIN:
+            raise _fail(hole, f"the curve reaches (u, v) = ({lo[0]:.3f}..{hi[0]:.3f}, {lo[1]:.3f}..{hi[1]:.3f}); "
+                              f"keep it {TRIM_BORDER_MARGIN} inside the patch border, in "
+                              f"[{TRIM_BORDER_MARGIN}, {1 - TRIM_BORDER_MARGIN}]")
+        if np.prod(hi - lo) < TRIM_MIN_AREA:
+            raise _fail(hole, f"the curve spans only {hi[0] - lo[0]:.2g} x {hi[1] - lo[1]:.2g} in (u, v) and so "
+                              f"encloses an area under {TRIM_MIN_AREA:g} (are its points collapsed?)")
+        nxt = np.roll(c, -1, axis=0)
+        cross = _segments_cross(c, nxt, c, nxt)
+        if cross.any():
+            i, j = np.argwhere(cross)[0]
+            raise _fail(hole, f"the curve crosses itself near (u, v) = ({c[i, 0]:.3f}, {c[i, 1]:.3f}); "
+                              "order its points round the opening")
+        area = 0.5 * abs(np.dot(c[:, 0], np.roll(c[:, 1], -1)) - np.dot(c[:, 1], np.roll(c[:, 0], -1)))
+        if area < TRIM_MIN_AREA:
+            raise _fail(hole, f"the curve encloses an area of {area:.2g} in (u, v); an opening needs at least "
+                              f"{TRIM_MIN_AREA:g} (are its points collapsed?)")
+        polys.append((hole, c))
+    for a in range(len(polys)):
+        for b in range(a + 1, len(polys)):
+            (ha, ca), (hb, cb) = polys[a], polys[b]
+            if _segments_cross(ca, np.roll(ca, -1, 0), cb, np.roll(cb, -1, 0)).any() \
+                    or point_in_polygon(ca[:1], cb)[0] or point_in_polygon(cb[:1], ca)[0]:
+                raise _fail(hb, f"the curve crosses or lies inside hole {ha.name}'s; openings must be apart")
+            gap = float(np.sqrt(((ca[:, None] - cb[None]) ** 2).sum(axis=2)).min())
+            if gap < TRIM_MIN_GAP:
+                raise _fail(hb, f"the curve comes {gap:.4f} from hole {ha.name}'s; keep openings at least "
+                                f"{TRIM_MIN_GAP} apart in (u, v)")
