@@ -40,18 +40,21 @@ def _loop_reference(rig, pose):
 
 
 def main(repeat: int = 200):
-    from facerender.muscles import load_rig, parse_facs
-    from facerender.skin.tessellate import tessellate
+    from facerender.face import Face
+    from facerender.files.rig import load_rig
+    from facerender.muscles import parse_facs
 
     t = time.perf_counter()
     rig = load_rig()
     t_load = time.perf_counter() - t
     t = time.perf_counter()
-    mesh = tessellate(rig.mask)
+    face = Face(rig)
+    mesh = face.skin
     t_tess = time.perf_counter() - t
     print(f"default rig: {len(rig.action_units)} AUs, {len(rig.zipper_keys())} zippers, loaded in {1e3 * t_load:.0f} ms; "
           f"mesh {mesh.n_vertices} vertices (tessellated once in {t_tess:.2f} s)")
-    print(f"{'expression':<14} {'parse':>8} {'control pts':>12} {'loop ref':>9} {'mesh':>8} {'chain':>8}   (median ms of {repeat})")
+    print(f"{'expression':<14} {'parse':>8} {'control pts':>12} {'loop ref':>9} {'mesh':>8} {'chain':>8} {'face':>8}"
+          f"   (median ms of {repeat})")
     chains = []
     for expr in EXPRESSIONS:
         pose = parse_facs(expr, rig)
@@ -61,10 +64,11 @@ def main(repeat: int = 200):
         ref = median_ms(lambda: _loop_reference(rig, pose), max(20, repeat // 10))
         evaluate = median_ms(lambda: mesh.evaluate(P), repeat)
         chain = median_ms(lambda: mesh.evaluate(rig.control_points(parse_facs(expr, rig))), repeat)
-        chains.append(chain)
-        print(f"{expr:<14} {parse:8.3f} {cps:12.3f} {ref:9.3f} {evaluate:8.3f} {chain:8.3f}")
-    print(f"expression -> control points -> mesh: {np.median(chains):.2f} ms/pose (median over expressions)  "
-          f"[target <= 3 ms]")
+        whole = median_ms(lambda: face.shape(expr), repeat)  # every part, as the renderer asks
+        chains.append(whole)
+        print(f"{expr:<14} {parse:8.3f} {cps:12.3f} {ref:9.3f} {evaluate:8.3f} {chain:8.3f} {whole:8.3f}")
+    print(f"expression -> every part's shape (Face.shape): {np.median(chains):.2f} ms/pose (median over "
+          f"expressions)  [target <= 3 ms]")
 
 
 if __name__ == "__main__":

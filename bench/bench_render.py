@@ -24,7 +24,7 @@ SPP = 16
 
 
 def _settings(**kw):
-    from facerender.render.pipeline import RenderSettings
+    from facerender.render.settings import RenderSettings
 
     return RenderSettings(**{**dict(width=RES, height=RES, spp=SPP, scene="studio", rfilter="box"), **kw})
 
@@ -34,13 +34,12 @@ def _rss_mb() -> float:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
-def _split(n_frames, rig, poses, skin):
-    from facerender.render.pipeline import render_frames
+def _split(n_frames, face, poses):
+    from facerender.jobs import render_frames
 
     with tempfile.TemporaryDirectory() as d:
         t = time.perf_counter()
-        res = render_frames(rig, poses[:n_frames], Path(d), settings=_settings(), skin=skin, progress=False,
-                            script="demo.scr")
+        res = render_frames(face, poses[:n_frames], Path(d), settings=_settings(), progress=False, script="demo.scr")
         wall = time.perf_counter() - t
     tm = res.timings
     # Frame 0 compiles the kernels: leave it out of the per-frame numbers.
@@ -53,27 +52,22 @@ def _split(n_frames, rig, poses, skin):
     return per
 
 
-def _reload(n_frames, rig, poses, skin):
+def _reload(n_frames, face, poses):
     """In-place update vs a new scene (load_dict) every frame, interleaved frame by frame
     (so a neighbour's load on a shared machine hits both alike); then memory per frame."""
     import mitsuba as mi
 
-    from facerender.render.materials import skin_bsdf
-    from facerender.render.mesh import FaceMesh
-    from facerender.render.pipeline import FaceRenderer
-    from facerender.render.scene import build_scene_dict
+    from facerender.render.renderer import FaceRenderer
 
-    r = FaceRenderer(rig, _settings(), skin=skin, quiet=True)
+    r = FaceRenderer(face, _settings())
     r.render_pose(poses[0])  # compile
 
     def scene_for(mode, p):
-        pos, nrm = r.shape(p)
+        shape = face.shape(p)
         if mode == "inplace":
-            r.update(pos, nrm)
+            r.update(shape)
             return r.scene
-        face = FaceMesh(skin.uv, skin.faces, pos, nrm, skin_bsdf(variant=r.variant))
-        return mi.load_dict(build_scene_dict(r.spec, face.mesh, r.eyes, camera=r.camera, width=RES, height=RES,
-                                             spp=SPP), parallel=False, optimize=False)
+        return mi.load_dict(r.scene_dict(shape)[0], parallel=False, optimize=False)
 
     acc = {m: dict(wall=0.0, cpu=0.0, setup_wall=0.0, setup_cpu=0.0) for m in ("inplace", "reload")}
     for p in poses[1:n_frames]:
@@ -99,10 +93,12 @@ def _reload(n_frames, rig, poses, skin):
     return out
 
 
-def _one_frame(variant, rig, pose, skin):
-    from facerender.render.pipeline import FaceRenderer
+def _one_frame(variant, face, pose):
+    from facerender.render import setup
+    from facerender.render.renderer import FaceRenderer
 
-    r = FaceRenderer(rig, _settings(variant=variant), skin=skin, quiet=True)
+    setup(variant, quiet=True)
+    r = FaceRenderer(face, _settings(variant=variant))
     r.render_pose(pose)  # compile / warm
     t = time.perf_counter()
     r.render_pose(pose)
@@ -110,25 +106,25 @@ def _one_frame(variant, rig, pose, skin):
 
 
 def main():
-    import facerender.render  # noqa: F401  (configure_llvm)
+    from facerender.face import Face
+    from facerender.files.rig import load_rig
     from facerender.files.scr import read_script
     from facerender.motion import frame_lengths
-    from facerender.muscles import load_rig
     from facerender.paths import data_dir
-    from facerender.render.variant import select_variant
-    from facerender.skin.tessellate import tessellate
+    from facerender.render import setup
 
     n = int(os.environ.get("BENCH_RENDER_FRAMES", "8"))
-    variant = select_variant()
-    rig = load_rig()
+    variant = setup()
+    face = Face(load_rig())
+    rig = face.rig
     poses = frame_lengths(read_script(data_dir() / "scripts" / "demo.scr", rig), rig)
     poses = poses[10::8] + poses  # frames that move
-    skin = tessellate(rig.mask)
+    skin = face.skin
     print(f"render: {RES}x{RES}, {SPP} spp, studio, {variant}, {skin.n_vertices} vertices, "
           f"{os.cpu_count()} CPUs, {n} frames")
 
     load = os.getloadavg()[0]
-    per = _split(n, rig, poses, skin)
+    per = _split(n, face, poses)
     ours = per["frame"] - per["render"] - per["aov"]
     print(f"  wall per frame {per['frame']:.3f} s: Mitsuba render {per['render']:.3f} s "
           f"({100 * per['render'] / per['frame']:.1f} %), ours {ours:.3f} s ({100 * ours / per['frame']:.1f} %)")
@@ -141,7 +137,7 @@ def main():
           f"({100 * ours_cpu / (ours_cpu + mits_cpu):.1f} %): shape {1e3 * per['cpu_shape']:.1f} ms, "
           f"upload {1e3 * per['cpu_upload']:.1f} ms, EXR + PNG {1e3 * per['cpu_write']:.1f} ms")
 
-    rl = _reload(n, rig, poses, skin)
+    rl = _reload(n, face, poses)
     i, r = rl["inplace"], rl["reload"]
     print(f"  in-place update vs reloading the scene every frame: {i['wall']:.3f} vs {r['wall']:.3f} s/frame wall "
           f"(x{r['wall'] / i['wall']:.2f}), {i['cpu']:.3f} vs {r['cpu']:.3f} s CPU (x{r['cpu'] / i['cpu']:.2f}); "
@@ -149,9 +145,9 @@ def main():
           f"(x{r['setup_cpu'] / i['setup_cpu']:.1f}); memory {i['rss']:+.1f} vs {r['rss']:+.1f} MiB/frame")
 
     if os.environ.get("BENCH_RENDER_SCALAR", "1") != "0":
-        t_llvm = _one_frame("llvm_ad_rgb", rig, poses[0], skin) if variant.startswith("llvm") else float("nan")
-        t_scalar = _one_frame("scalar_rgb", rig, poses[0], skin)
-        select_variant(variant, quiet=True)
+        t_llvm = _one_frame("llvm_ad_rgb", face, poses[0]) if variant.startswith("llvm") else float("nan")
+        t_scalar = _one_frame("scalar_rgb", face, poses[0])
+        setup(variant, quiet=True)
         print(f"  one frame: llvm_ad_rgb {t_llvm:.2f} s, scalar_rgb {t_scalar:.2f} s "
               f"(scalar / llvm x{t_scalar / t_llvm:.1f}; scalar uses the roughplastic stand-in)")
     print(f"  load average at start {load:.1f}, at end {os.getloadavg()[0]:.1f} (a shared machine inflates wall times)")

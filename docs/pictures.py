@@ -12,12 +12,15 @@ HERE = Path(__file__).resolve().parent
 
 
 def main(res=(640, 720), spp=128):
-    from facerender.muscles import load_rig
-    from facerender.render.pipeline import render_still
-    from facerender.render.variant import select_variant
+    from facerender.face import Face
+    from facerender.files.rig import load_rig
+    from facerender.render import setup
+    from facerender.render.settings import RenderSettings
+    from facerender.render.still import render_still
 
-    select_variant()
-    rig = load_rig()
+    setup()
+    face = Face(load_rig())
+    settings = RenderSettings(width=res[0], height=res[1], spp=spp, seed=0, scene="studio")
     target = np.array([0.0, 0.0, -0.22])
     views = {
         "mask-front.png": None,
@@ -25,7 +28,7 @@ def main(res=(640, 720), spp=128):
         "mask-threequarter.png": ((-2.4, -3.9, 0.3), tuple(target), (0, 0, 1), 30.0),
     }
     for name, camera in views.items():
-        render_still(rig, {}, HERE / name, scene="studio", res=res, spp=spp, seed=0, camera=camera)
+        render_still(face, "neutral", HERE / name, settings, camera=camera)
         print(f"wrote docs/{name}")
 
 

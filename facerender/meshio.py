@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import numpy as np
 
+from .atomic import atomic_path, write_text
 from .errors import InputError
 
 __all__ = ["MESH_FORMATS", "write_mesh", "write_obj", "write_ply", "write_control_points"]
@@ -16,10 +16,8 @@ MESH_FORMATS = (".obj", ".ply")
 
 
 def _atomic(path: Path, write) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    write(tmp)
-    tmp.replace(path)
+    with atomic_path(path) as tmp:
+        write(tmp)
     return path
 
 
@@ -78,4 +76,4 @@ def write_control_points(path, control_points: np.ndarray) -> Path:
     """JSON ``{"rows": R, "cols": C, "points": [[x, y, z], ...]}`` in row-major order."""
     R, C = control_points.shape[:2]
     doc = {"rows": int(R), "cols": int(C), "points": np.asarray(control_points).reshape(-1, 3).tolist()}
-    return _atomic(Path(path), lambda tmp: tmp.write_text(json.dumps(doc) + "\n"))
+    return write_text(path, json.dumps(doc) + "\n")

@@ -32,6 +32,7 @@ num_frames          frames, >= 1
 
 from __future__ import annotations
 
+import bisect
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -43,8 +44,8 @@ import numpy as np
 from .errors import InputError
 from .muscles.model import Symmetry
 
-__all__ = ["Move", "Scene", "Script", "cosine_length", "frame_lengths", "script_from_keyframes", "check_script",
-           "LENGTH_ATOL"]
+__all__ = ["Move", "Scene", "Script", "Timeline", "cosine_length", "frame_lengths", "script_from_keyframes",
+           "check_script", "check_move", "scene_moves", "LENGTH_ATOL"]
 
 # Two zipper lengths closer than this (mask units) are the same: an xstart that matches
 # the current length within it starts smoothly, and a target may overshoot [0, zipmax]
@@ -130,18 +131,22 @@ def cosine_length(xstart: float, displacement: float, k, n: int):
     return xstart + displacement * (1.0 - np.cos(np.pi * np.asarray(k, dtype=np.float64) / n)) / 2.0
 
 
-def _scene_moves(scene: Scene, rig) -> dict:
-    """{key: Move} for one scene, with ON partners added; InputError on a conflict."""
+def scene_moves(scene: Scene, units) -> dict:
+    """{key: Move} for one scene, with ON partners added; InputError on a conflict.
+
+    ``units`` is anything that looks AUs up by name (a Rig, or
+    :class:`facerender.muscles.model.ActionUnits`).
+    """
     out: dict = {}
     for move in scene.moves:
-        au = rig.action_unit(move.au)
+        au = units.action_unit(move.au)
         if move.side not in au.sides:
             raise InputError(f"{au.name} has no side {move.side}; its sides are {list(au.sides)}")
         if move.key in out:
             raise InputError(f"{au.name} side {move.side} moves twice in one scene")
         out[move.key] = move
     for move in list(out.values()):
-        au = rig.action_unit(move.au)
+        au = units.action_unit(move.au)
         if au.symmetry == Symmetry.ON:
             twin = (au.name, 1 - move.side)
             mirrored = Move(1 - move.side, au.name, move.xstart, move.displacement)
@@ -151,18 +156,107 @@ def _scene_moves(scene: Scene, rig) -> dict:
     return out
 
 
-def check_script(script: Script, rig) -> None:
+def check_move(move: Move, units, what: str | None = None) -> None:
+    """InputError if ``move`` leaves its AU's [0, zipmax] (text rounding of LENGTH_ATOL
+    allowed): the one range check of a script's lengths. ``what`` names the move in the
+    message (default ``"AU1 side 0"``)."""
+    au = units.action_unit(move.au)
+    what = what or f"{au.name} side {move.side}"
+    for label, z in (("xstart", move.xstart), ("xstart + displacement", move.target)):
+        if not -LENGTH_ATOL <= z <= au.zipmax + LENGTH_ATOL:
+            raise InputError(f"{what}: {label} = {z:g} outside {au.name}'s [0, {au.zipmax:g}]")
+
+
+def check_script(script: Script, units) -> None:
     """InputError if a move names an AU or side the rig lacks, or leaves [0, zipmax]."""
     for scene in script.scenes:
-        for move in _scene_moves(scene, rig).values():
-            zmax = rig.action_unit(move.au).zipmax
-            for what, z in (("xstart", move.xstart), ("xstart + displacement", move.target)):
-                if not -LENGTH_ATOL <= z <= zmax + LENGTH_ATOL:
-                    raise InputError(f"{move.au} side {move.side}: {what} = {z} outside [0, {zmax}]")
+        for move in scene_moves(scene, units).values():
+            check_move(move, units)
+
+
+class Timeline:
+    """The pose of every frame of a script, each computed alone in closed form.
+
+    Construction walks the scenes once (O(scenes), not O(frames)) to learn each
+    scene's first frame and the lengths it starts from; :meth:`pose` then finds frame k's
+    scene by bisection and evaluates the cosine curve there. A script of 10^12 frames
+    costs what its scenes cost; only the frames asked for are ever computed.
+
+    Parameters
+    ----------
+    script : Script
+    rig : facerender.muscles.Rig
+        Checked against (:func:`check_script`).
+
+    Warns
+    -----
+    UserWarning
+        Once, when moves start away from the current length (the face jumps).
+    """
+
+    def __init__(self, script: Script, rig):
+        check_script(script, rig)
+        self.script = script
+        self.rig = rig
+        rest = rig.rest_pose()
+        self._zmax = {key: rig.zipmax(key) for key in rest}
+        self._rest = rest
+        self._first: list[int] = []  # first frame of each scene
+        self._scenes: list[tuple] = []  # (start lengths, moves, num_frames)
+        current, frame = dict(rest), 1
+        jumps = []
+        for number, scene in enumerate(script.scenes, start=1):
+            moves = scene_moves(scene, rig)
+            for key, move in moves.items():
+                if abs(move.xstart - current[key]) > LENGTH_ATOL:
+                    jumps.append(f"scene {number}: {key[0]} side {key[1]} at {current[key]:g} "
+                                 f"starts from {move.xstart:g}")
+            self._first.append(frame)
+            self._scenes.append((dict(current), moves, scene.num_frames))
+            for key, move in moves.items():
+                current[key] = min(max(move.target, 0.0), self._zmax[key])
+            frame += scene.num_frames
+        self.num_frames = frame
+        #: One line a jump (a move starting away from the current length).
+        self.jumps = jumps
+        if jumps:
+            where = f"{script.source}: " if script.source else ""
+            more = f" (and {len(jumps) - 3} more)" if len(jumps) > 3 else ""
+            warnings.warn(f"{where}moves start away from the current length, so the face jumps: "
+                          f"{'; '.join(jumps[:3])}{more}", stacklevel=2)
+
+    def __len__(self) -> int:
+        return self.num_frames
+
+    def pose(self, k: int) -> dict:
+        """The full pose {(au_name, side): length} of frame ``k`` (0 is the rest pose).
+
+        Raises
+        ------
+        IndexError
+            ``k`` outside 0..num_frames - 1.
+        """
+        k = int(k)
+        if not 0 <= k < self.num_frames:
+            raise IndexError(f"frame {k} outside 0..{self.num_frames - 1}")
+        if k == 0:
+            return dict(self._rest)
+        s = bisect.bisect_right(self._first, k) - 1
+        start, moves, n = self._scenes[s]
+        j = k - self._first[s] + 1  # 1..n within the scene
+        pose = dict(start)
+        for key, move in moves.items():
+            z = move.target if j == n else cosine_length(move.xstart, move.displacement, j, n)
+            pose[key] = min(max(z, 0.0), self._zmax[key])
+        return pose
+
+    def scene_end(self, s: int) -> dict:
+        """The pose at the last frame of scene ``s`` (0-based): the keyframe it reaches."""
+        return self.pose(self._first[s] + self._scenes[s][2] - 1)
 
 
 def frame_lengths(script: Script, rig) -> list[dict]:
-    """The pose of every frame of ``script``.
+    """The pose of every frame of ``script`` (:class:`Timeline`, all frames).
 
     Parameters
     ----------
@@ -179,28 +273,12 @@ def frame_lengths(script: Script, rig) -> list[dict]:
     InputError
         For moves the rig cannot make (:func:`check_script`).
     """
-    check_script(script, rig)
-    current = rig.rest_pose()
-    zmax = {key: rig.zipmax(key) for key in current}
-    frames = [dict(current)]
-    jumps = []
-    for number, scene in enumerate(script.scenes, start=1):
-        moves = _scene_moves(scene, rig)
-        for key, move in moves.items():
-            if abs(move.xstart - current[key]) > LENGTH_ATOL:
-                jumps.append(f"scene {number}: {key[0]} side {key[1]} at {current[key]:g} starts from {move.xstart:g}")
-        n = scene.num_frames
-        for k in range(1, n + 1):
-            for key, move in moves.items():
-                z = move.target if k == n else cosine_length(move.xstart, move.displacement, k, n)
-                current[key] = min(max(z, 0.0), zmax[key])
-            frames.append(dict(current))
-    if jumps:
-        where = f"{script.source}: " if script.source else ""
-        more = f" (and {len(jumps) - 3} more)" if len(jumps) > 3 else ""
-        warnings.warn(f"{where}moves start away from the current length, so the face jumps: "
-                      f"{'; '.join(jumps[:3])}{more}", stacklevel=2)
-    return frames
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        timeline = Timeline(script, rig)
+    for w in caught:
+        warnings.warn(w.message, stacklevel=2)
+    return [timeline.pose(k) for k in range(len(timeline))]
 
 
 def _exact_displacement(xstart: float, target: float) -> float:

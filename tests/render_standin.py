@@ -1,6 +1,6 @@
 """A stand-in rig for the render tests: the real default mask, one fake two-sided AU.
 
-The render tests need only what the pipeline uses of a Rig (``mask``, ``rest_pose``,
+The render tests need only what a Face uses of a Rig (``mask``, ``rest_pose``,
 ``check_pose``, ``control_points``, ``zipper_keys``), so they do not depend on the muscle
 files. The fake AU "AU99" lifts the top four rows of the grid (side 0 the face's left
 half, side 1 the right) by its length.
@@ -57,12 +57,11 @@ class StandInRig:
 
 @functools.lru_cache(maxsize=1)
 def standin():
-    """(rig, skin) with a coarse tessellation, shared by the tests of one session."""
+    """A Face of the stand-in rig with a coarse tessellation, shared by a session's tests."""
+    from facerender.face import Face
     from facerender.skin.sculpt import sculpt_default
-    from facerender.skin.tessellate import tessellate
 
-    rig = StandInRig(sculpt_default())
-    return rig, tessellate(rig.mask, 3000)
+    return Face(StandInRig(sculpt_default()), density=3000)
 
 
 def poses(n=4):

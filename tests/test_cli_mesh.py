@@ -48,7 +48,7 @@ def test_pose_ply_density_and_control_points(tmp_path):
     "argv, message",
     [
         (["pose", "neutral", "--out", "x.stl"], "--out must end in .obj, .ply, .exr or .png"),
-        (["pose", "neutral", "--out", "x.obj", "--density", "3"], "--density must be at least 64"),
+        (["pose", "neutral", "--out", "x.obj", "--density", "3"], "--density must be a whole number of vertices in [64, 4000000]"),
         (["mask", "--out", "x.spl", "--nose-length", "5"], "--nose-length must be in [0.8, 1.25]"),
         (["mask", "--out", "x.txt"], "--out must name a .spl file"),
     ],

@@ -9,8 +9,9 @@ import pytest
 from facerender.editor.state import EditorState, Keyframes, Molder, ZipperBoard
 from facerender.editor.view import SphereCamera
 from facerender.errors import InputError
-from facerender.muscles import Symmetry, load_rig
-from facerender.skin.tessellate import tessellate
+from facerender.muscles import Symmetry
+from facerender.files.rig import load_rig
+from facerender.face import Face
 
 # Ray arithmetic in float64 on unit-sized geometry (mask units).
 RAY_ATOL = 1e-9
@@ -24,8 +25,13 @@ def rig():
 
 
 @pytest.fixture(scope="module")
-def mesh(rig):
-    return tessellate(rig.mask, density=EDIT_DENSITY)
+def face(rig):
+    return Face(rig, density=EDIT_DENSITY)
+
+
+@pytest.fixture(scope="module")
+def mesh(face):
+    return face.skin
 
 
 def rig_with(rig, name, symmetry):
@@ -121,8 +127,8 @@ class TestZipperBoard:
 
 
 class TestShape:
-    def test_zipper_drag_changes_the_mesh_as_the_rig_says(self, rig, mesh):
-        st = EditorState(rig, mesh)
+    def test_zipper_drag_changes_the_mesh_as_the_rig_says(self, rig, face, mesh):
+        st = EditorState(face)
         rest_hash = st.mesh_hash()
         key = ("AU12", 0)
         st.zippers.drag(key, *ray_through(rig.marker(key, 0.15), SphereCamera(rho=3.0)))
@@ -260,8 +266,8 @@ class TestMolder:
         m.end_drag()
         assert not m.can_undo
 
-    def test_molded_mask_with_a_pose(self, rig, mesh):
-        st = EditorState(rig, mesh)
+    def test_molded_mask_with_a_pose(self, rig, face, mesh):
+        st = EditorState(face)
         key = ("AU12", 0)
         st.zippers.set_length(key, 0.2)
         shown = st.control_points()

@@ -46,9 +46,12 @@ def test_several_a_line_with_comments_and_bare_numbers(tmp_path, rig):
     assert read_script(tmp_path / "b.scr", rig) == WANT
 
 
-def test_default_rig_checks_names(tmp_path):
+def test_a_script_is_read_for_a_rig(tmp_path, rig):
+    """No silent default: a script means nothing without the AUs it moves."""
     (tmp_path / "a.scr").write_text(A21)
-    assert read_script(tmp_path / "a.scr") == WANT
+    with pytest.raises(TypeError):
+        read_script(tmp_path / "a.scr")  # noqa: the rig is required
+    assert read_script(tmp_path / "a.scr", rig.units) == WANT  # the AUs alone will do
 
 
 def test_write_reads_back(tmp_path, rig):

@@ -73,18 +73,17 @@ def test_sheet_pairs_framed_by_face_box(tmp_path, capsys):
 def test_eyes_fit_exactly(tmp_path):
     """Given eye centres win over the face box: the rendered eyes land on them exactly."""
     from facerender.lookdev.stills import StillRenderer
-    from facerender.muscles import load_rig
-    from facerender.render.variant import select_variant
+    from facerender.render import setup
 
-    stills = StillRenderer.shared(select_variant(None, quiet=True))
-    rig = load_rig()
+    stills = StillRenderer.shared(setup(None, quiet=True))
+    face = stills.face()
     # A wide face with eyes set high and close: the face box would frame it differently.
     d = draw_photo("1", (260, 260), (30, 40, 230, 230), eyes=(0.36, 0.35, 0.64, 0.38))
     req = Request(save(tmp_path, "p.png", d), "1", d.eyes)
     boxed = Request(req.photo, "1")
-    pair_eyes, pair_box = render_pairs([req, boxed], stills, rig, scene="facs", res=(64, 64), spp=4, seed=3)
-    r = stills.renderer(rig, "facs", (64, 64), 4, 3)
-    eyes_px = framing.project(r.camera, [e.center for e in r.eyes], (64, 64))
+    pair_eyes, pair_box = render_pairs([req, boxed], stills, face, scene="facs", res=(64, 64), spp=4, seed=3)
+    still = stills.render(face, "neutral", None, scene="facs", res=(64, 64), spp=4, seed=3)
+    eyes_px = framing.project(still.camera, [still.shape[n].center for n in ("eye_l", "eye_r")], (64, 64))
     eyes_px = eyes_px[np.argsort(eyes_px[:, 0])]
     assert np.allclose(framing.apply(pair_eyes.transform, eyes_px), d.eyes, atol=EYE_FIT_PX)
     assert not np.allclose(framing.apply(pair_box.transform, eyes_px), d.eyes, atol=5.0)
@@ -93,14 +92,12 @@ def test_eyes_fit_exactly(tmp_path):
 def test_rendered_face_proportions_match_the_drawings():
     """The drawn stand-ins are proportioned like the mask, so a face-box fit frames them well."""
     from facerender.lookdev.stills import StillRenderer
-    from facerender.muscles import load_rig
-    from facerender.render.variant import select_variant
+    from facerender.render import setup
 
-    stills = StillRenderer.shared(select_variant(None, quiet=True))
-    rig = load_rig()
-    r = stills.renderer(rig, "facs", (64, 64), 4, 3)
-    pos, _ = r.shape(rig.rest_pose())
-    b = framing.projected_box(r.camera, pos, (64, 64))
+    stills = StillRenderer.shared(setup(None, quiet=True))
+    face = stills.face()
+    still = stills.render(face, "neutral", None, scene="facs", res=(64, 64), spp=4, seed=3)
+    b = framing.projected_box(still.camera, still.shape["skin"].positions, (64, 64))
     assert b.width / b.height == pytest.approx(0.72, rel=ASPECT_RTOL)
 
 

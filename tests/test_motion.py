@@ -11,7 +11,7 @@ from facerender.errors import InputError
 from facerender.files.scr import read_script, write_script
 from facerender.motion import Move, Scene, Script, cosine_length, frame_lengths, script_from_keyframes
 from facerender.muscles import format_facs
-from facerender.muscles.model import Rig, Symmetry
+from facerender.muscles import Rig, Symmetry
 from facerender.paths import data_dir
 from muscle_fixtures import flat_patch, thesis_rig_on_flat
 from tolerances import COSINE_ATOL

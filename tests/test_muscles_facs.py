@@ -8,7 +8,7 @@ from facerender.errors import InputError
 from facerender.files.au import read_au
 from facerender.muscles import format_facs, parse_facs
 from facerender.muscles.facs import INTENSITY
-from facerender.muscles.model import Rig, Symmetry
+from facerender.muscles import Rig, Symmetry
 from muscle_fixtures import TEST_DATA, flat_patch, thesis_rig_on_flat
 
 

@@ -12,8 +12,9 @@ import pytest
 from scipy.spatial import cKDTree
 
 from facerender.files.au import read_au
-from facerender.muscles import load_rig, parse_facs
-from facerender.muscles.model import Rig, Symmetry
+from facerender.muscles import parse_facs
+from facerender.files.rig import load_rig
+from facerender.muscles import Rig, Symmetry
 from facerender.skin.tessellate import tessellate
 from muscle_fixtures import TEST_DATA
 from tolerances import APPEARANCE_MIN, LEFT_ONLY_LEAK, MESH_MIRROR_ATOL, STILL_ATOL

@@ -8,7 +8,7 @@ import pytest
 
 from facerender.errors import InputError
 from facerender.files.au import read_au
-from facerender.muscles.model import Muscle, Rig, Symmetry
+from facerender.muscles import Muscle, Rig, Symmetry
 from muscle_fixtures import TEST_DATA, flat_patch, simple_au, thesis_rig_on_flat
 from tolerances import CONTINUITY_GAIN, CONTINUITY_EPS, DISPLACEMENT_ATOL
 
@@ -260,5 +260,5 @@ class TestSymmetry:
 
     def test_rig_checks_points_against_its_grid(self):
         au = simple_au("AU90", [(0.0, 0.2, UP, 1.0, ((11, 9),))])
-        with pytest.raises(ValueError, match=r"\(11, 9\) outside the 10 x 16 grid"):
+        with pytest.raises(InputError, match=r"\(11, 9\) outside the 10 x 16 grid"):
             Rig(flat_patch(rows=10), (au,))

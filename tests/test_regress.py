@@ -18,9 +18,9 @@ GOLDENS = TESTS / "goldens"
 
 
 def variant():
-    from facerender.render.variant import select_variant
+    from facerender.render import setup
 
-    return select_variant(None, quiet=True)
+    return setup(None, quiet=True)
 
 
 def one_case_manifest(tmp_path, case_toml, goldens=GOLDENS, name="m.toml"):

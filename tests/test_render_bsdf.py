@@ -5,7 +5,6 @@ import math
 import numpy as np
 import pytest
 
-import facerender.render  # noqa: F401  (configure_llvm before mitsuba)
 from facerender.errors import InputError
 from facerender.render.phong import bsdf_dict, check_albedo, phong_to_beckmann
 from render_standin import ALBEDO_SLACK, CHI2_SIGNIFICANCE
@@ -15,17 +14,14 @@ pytestmark = pytest.mark.slow
 
 @pytest.fixture(scope="module")
 def mi():
-    from facerender.render import LIBLLVM
-    from facerender.render.variant import select_variant
+    from facerender.render import setup
+    from facerender.render.setup import libllvm
 
-    if LIBLLVM is None:
+    if libllvm() is None:
         pytest.skip("no libLLVM >= 16: the Python BSDF runs in JIT variants only")
     import mitsuba
 
-    if not (mitsuba.variant() or "").startswith("llvm_"):
-        select_variant("llvm_ad_rgb", quiet=True)
-    else:
-        select_variant(quiet=True)
+    setup("llvm_ad_rgb" if not (mitsuba.variant() or "").startswith("llvm_") else None, quiet=True)
     return mitsuba
 
 

@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-import facerender.render  # noqa: F401  (configure_llvm before mitsuba)
 from facerender.cli import main
 from facerender.paths import data_dir
 from facerender.render.exr import read_exr

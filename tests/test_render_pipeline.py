@@ -10,11 +10,15 @@ import time
 import numpy as np
 import pytest
 
-import facerender.render  # noqa: F401  (configure_llvm before mitsuba)
+from facerender.atomic import temp_name
+from facerender.cli.options import parse_frames, parse_res
 from facerender.errors import InputError
-from facerender.render.exr import read_exr, read_header, REC709_CHROMATICITIES, temp_path
-from facerender.render.pipeline import (FaceRenderer, RenderSettings, parse_frames, parse_res, render_frames,
-                                        render_still)
+from facerender.jobs import render_frames
+from facerender.render import cache
+from facerender.render.exr import read_exr, read_header, REC709_CHROMATICITIES
+from facerender.render.renderer import FaceRenderer
+from facerender.render.settings import RenderSettings
+from facerender.render.still import render_still
 from render_standin import MIN_FACE_RADIANCE, ZIPMAX, poses, standin
 
 pytestmark = pytest.mark.slow
@@ -37,10 +41,7 @@ radiance = [3.0, 3.0, 3.0]
 
 
 @pytest.fixture(scope="module")
-def rig_skin():
-    from facerender.render.variant import select_variant
-
-    select_variant(quiet=True)
+def face(mitsuba_variant):
     return standin()
 
 
@@ -52,10 +53,9 @@ def open_scene(tmp_path):
 
 
 class TestFraming:
-    def test_face_in_frame_and_lit(self, rig_skin, open_scene):
-        rig, skin = rig_skin
-        r = FaceRenderer(rig, RenderSettings(scene=open_scene, **TINY), skin=skin, quiet=True)
-        rgba, _ = r.render_pose(poses()[2])
+    def test_face_in_frame_and_lit(self, face, open_scene):
+        r = FaceRenderer(face, RenderSettings(scene=open_scene, **TINY))
+        rgba, _, _ = r.render_pose(poses()[2])
         alpha = rgba[..., 3]
         assert np.isfinite(rgba).all()
         assert (alpha > 0.5).mean() > 0.25, "the face should fill a good part of the frame"
@@ -65,61 +65,56 @@ class TestFraming:
         assert face.mean() > MIN_FACE_RADIANCE
 
     @pytest.mark.parametrize("scene", ["studio", "facs"])
-    def test_bundled_looks_render(self, rig_skin, scene):
-        rig, skin = rig_skin
-        r = FaceRenderer(rig, RenderSettings(scene=scene, **TINY), skin=skin, quiet=True)
-        rgba, _ = r.render_pose(poses()[1])
+    def test_bundled_looks_render(self, face, scene):
+        r = FaceRenderer(face, RenderSettings(scene=scene, **TINY))
+        rgba, _, _ = r.render_pose(poses()[1])
         h, w = rgba.shape[:2]
         centre = rgba[h // 3: 2 * h // 3, w // 3: 2 * w // 3, :3]
         assert np.isfinite(rgba).all() and centre.mean() > MIN_FACE_RADIANCE
 
-    def test_pose_moves_the_mesh_in_place(self, rig_skin, open_scene):
-        rig, skin = rig_skin
-        r = FaceRenderer(rig, RenderSettings(scene=open_scene, **TINY), skin=skin, quiet=True)
-        a, _ = r.render_pose(poses()[0])
-        b, _ = r.render_pose(poses()[-1])
-        c, _ = r.render_pose(poses()[0])
+    def test_pose_moves_the_mesh_in_place(self, face, open_scene):
+        r = FaceRenderer(face, RenderSettings(scene=open_scene, **TINY))
+        a, _, _ = r.render_pose(poses()[0])
+        b, _, _ = r.render_pose(poses()[-1])
+        c, _, _ = r.render_pose(poses()[0])
         assert not np.array_equal(a, b)
         assert np.array_equal(a, c), "same pose, same scene, same seed: same pixels"
 
 
 class TestStill:
-    def test_bit_identical_across_renderers(self, rig_skin, tmp_path):
-        import facerender.render.pipeline as pl
-
-        rig, _ = rig_skin
+    def test_bit_identical_across_renderers(self, face, tmp_path):
         pose = {("AU99", 0): 0.1}
-        a = render_still(rig, pose, tmp_path / "a.exr", res=(32, 32), spp=4, seed=3)
-        pl._still_cache.clear()
-        b = render_still(rig, pose, tmp_path / "b.png", res=(32, 32), spp=4, seed=3)
+        s = RenderSettings(width=32, height=32, spp=4, seed=3)
+        a = render_still(face, pose, tmp_path / "a.exr", s)
+        cache.clear()
+        b = render_still(face, pose, tmp_path / "b.png", s)
         assert np.array_equal(a, b)
         assert (tmp_path / "b.png").stat().st_size > 0
         rgba, header, _ = read_exr(tmp_path / "a.exr")
         assert np.array_equal(rgba, a)
         assert header["zipper.AU99.0"] == pytest.approx(0.1)
 
-    def test_camera_override(self, rig_skin):
-        rig, _ = rig_skin
+    def test_camera_override(self, face):
         pose = {}
-        a = render_still(rig, pose, res=(32, 32), spp=2)
-        b = render_still(rig, pose, res=(32, 32), spp=2, camera=((2.0, -5.0, 0.0), (0, 0, -0.2), (0, 0, 1), 25.0))
-        c = render_still(rig, pose, res=(32, 32), spp=2)
+        s = RenderSettings(width=32, height=32, spp=2)
+        a = render_still(face, pose, settings=s)
+        b = render_still(face, pose, settings=s, camera=((2.0, -5.0, 0.0), (0, 0, -0.2), (0, 0, 1), 25.0))
+        c = render_still(face, pose, settings=s)
         assert not np.array_equal(a, b)
         assert np.array_equal(a, c), "dropping the override goes back to the scene's framing"
 
-    def test_bad_pose_and_path(self, rig_skin, tmp_path):
-        rig, _ = rig_skin
+    def test_bad_pose_and_path(self, face, tmp_path):
+        s = RenderSettings(width=16, height=16, spp=1)
         with pytest.raises(InputError):
-            render_still(rig, {("AU99", 0): 5.0}, res=(16, 16), spp=1)
+            render_still(face, {("AU99", 0): 5.0}, settings=s)
         with pytest.raises(InputError, match=".exr or .png"):
-            render_still(rig, {}, tmp_path / "x.jpg", res=(16, 16), spp=1)
+            render_still(face, {}, tmp_path / "x.jpg", s)
 
 
 class TestSequence:
-    def test_exr_headers_layers_previews(self, rig_skin, tmp_path):
-        rig, skin = rig_skin
+    def test_exr_headers_layers_previews(self, face, tmp_path):
         s = RenderSettings(scene="facs", aovs=("depth", "normal", "albedo"), aov_spp=1, **TINY)
-        res = render_frames(rig, poses(3), tmp_path, settings=s, skin=skin, script="t.scr", progress=False)
+        res = render_frames(face, poses(3), tmp_path, settings=s, script="t.scr", progress=False)
         assert res.rendered == [0, 1, 2]
         rgba, h, layers = read_exr(tmp_path / "frame_0002.exr")
         assert rgba.shape == (40, 40, 4) and rgba.dtype == np.float32
@@ -138,18 +133,16 @@ class TestSequence:
         assert next(reader)["size"] == (40, 40)
         assert sum(1 for _ in reader) == 3  # streamed while rendering: every frame, in order
 
-    def test_rerun_is_bit_identical(self, rig_skin, tmp_path):
-        rig, skin = rig_skin
+    def test_rerun_is_bit_identical(self, face, tmp_path):
         s = RenderSettings(scene="studio", **TINY)
         for d in ("a", "b"):
-            render_frames(rig, poses(2), tmp_path / d, settings=s, skin=skin, previews=False, progress=False)
+            render_frames(face, poses(2), tmp_path / d, settings=s, previews=False, progress=False)
         for k in (0, 1):
             a, _, _ = read_exr(tmp_path / "a" / f"frame_{k:04d}.exr")
             b, _, _ = read_exr(tmp_path / "b" / f"frame_{k:04d}.exr")
             assert np.array_equal(a, b)
 
-    def test_interrupted_then_resumed(self, rig_skin, tmp_path):
-        rig, skin = rig_skin
+    def test_interrupted_then_resumed(self, face, tmp_path):
         s = RenderSettings(scene="facs", **TINY)
         seq = poses(5)
 
@@ -158,31 +151,30 @@ class TestSequence:
                 raise KeyboardInterrupt
 
         with pytest.raises(KeyboardInterrupt):
-            render_frames(rig, seq, tmp_path, settings=s, skin=skin, previews=False, progress=False,
+            render_frames(face, seq, tmp_path, settings=s, previews=False, progress=False,
                           on_frame=crash_after_1)
         done = sorted(p.name for p in tmp_path.iterdir())
         assert done == ["frame_0000.exr", "frame_0001.exr"], done  # whole frames only, no temp files
         for name in done:
             read_exr(tmp_path / name)
         # What a kill mid-write leaves: a temp file, and (say, a foreign tool) a truncated frame.
-        temp_path(tmp_path / "frame_0002.exr").write_bytes(b"\x76\x2f\x31\x01half")
+        temp_name(tmp_path / "frame_0002.exr").write_bytes(b"\x76\x2f\x31\x01half")
         (tmp_path / "frame_0003.exr").write_bytes(b"\x76\x2f\x31\x01")
         before = {n: os.stat(tmp_path / n).st_mtime_ns for n in done}
         time.sleep(0.01)
-        res = render_frames(rig, seq, tmp_path, settings=s, skin=skin, previews=False, progress=False, resume=True)
+        res = render_frames(face, seq, tmp_path, settings=s, previews=False, progress=False, resume=True)
         assert res.skipped == [0, 1] and res.rendered == [2, 3, 4]
         assert {n: os.stat(tmp_path / n).st_mtime_ns for n in done} == before
         assert sorted(p.name for p in tmp_path.iterdir()) == [f"frame_{k:04d}.exr" for k in range(5)]
         # Other settings: nothing is complete "for the same settings", all frames again.
-        res = render_frames(rig, seq, tmp_path, settings=RenderSettings(scene="facs", **{**TINY, "spp": 2}),
-                            skin=skin, previews=False, progress=False, resume=True, frames="3:4")
+        res = render_frames(face, seq, tmp_path, settings=RenderSettings(scene="facs", **{**TINY, "spp": 2}),
+                            previews=False, progress=False, resume=True, frames=range(3, 5))
         assert res.skipped == [] and res.rendered == [3, 4]
 
-    def test_meshes(self, rig_skin, tmp_path):
-        rig, skin = rig_skin
-        res = render_frames(rig, poses(2), tmp_path, fmt="obj", skin=skin, progress=False)
+    def test_meshes(self, face, tmp_path):
+        res = render_frames(face, poses(2), tmp_path, fmt="obj", progress=False)
         assert res.rendered == [0, 1]
-        assert (tmp_path / "frame_0001.obj").read_text().count("\nf ") == len(skin.faces)
+        assert (tmp_path / "frame_0001.obj").read_text().count("\nf ") == len(face.skin.faces)
 
 
 class TestOptions:
@@ -208,19 +200,18 @@ class TestOptions:
 
 
 class TestScalar:
-    def test_scalar_variant_renders_with_the_stand_in(self, rig_skin, capsys):
+    def test_scalar_variant_renders_with_the_stand_in(self, face, capsys):
         import mitsuba as mi
 
-        from facerender.render.variant import select_variant
+        from facerender.render import setup
 
-        rig, skin = rig_skin
         before = mi.variant()
         try:
-            r = FaceRenderer(rig, RenderSettings(variant="scalar_rgb", **{**TINY, "width": 24, "height": 24}),
-                             skin=skin, quiet=True)
-            rgba, _ = r.render_pose(poses()[1])
+            setup("scalar_rgb")
+            r = FaceRenderer(face, RenderSettings(variant="scalar_rgb", **{**TINY, "width": 24, "height": 24}))
+            rgba, _, _ = r.render_pose(poses()[1])
         finally:
-            select_variant(before, quiet=True)
+            setup(before, quiet=True)
         assert np.isfinite(rgba).all() and rgba[..., :3].mean() > MIN_FACE_RADIANCE
         assert "roughplastic" in capsys.readouterr().err or r.variant == "scalar_rgb"
 
@@ -229,7 +220,7 @@ class TestPreview:
     def test_srgb_table_matches_colour(self):
         import warnings
 
-        from facerender.render.preview import to_srgb8
+        from facerender.color import to_srgb8
 
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -242,7 +233,7 @@ class TestPreview:
 
 class TestSampler:
     @pytest.mark.parametrize("spp", [1, 2, 12, 16, 32, 35, 128, 256])
-    def test_sample_count_is_kept(self, rig_skin, spp):
+    def test_sample_count_is_kept(self, face, spp):
         import mitsuba as mi
 
         from facerender.render.scene import sampler_dict

@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 
+from facerender.errors import InputError
+
 from facerender.files.spl import read_spl
 from facerender.paths import default_mask
 from facerender.skin.tessellate import DEFAULT_DENSITY, surface_basis, tessellate
@@ -140,5 +142,5 @@ class TestEvaluation:
         small = tessellate(patch, 4000)
         assert 3000 < small.n_vertices < 5000
         assert len(small.boundary_loops()) == 6
-        with pytest.raises(ValueError):
+        with pytest.raises(InputError, match=r"density must be a whole number of vertices in \[64, "):
             tessellate(patch, 10)

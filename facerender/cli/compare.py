@@ -83,9 +83,9 @@ def run(args) -> int:
 
     from ..lookdev.compare import make_sheet, render_name, render_pairs, write_layout
     from ..lookdev.stills import StillRenderer
-    from ..render.pipeline import parse_res
+    from ..render import setup
     from ..render.scene import load_scene
-    from ..render.variant import select_variant
+    from .options import parse_res
 
     requests = requests_from_args(args)
     if args.out.suffix.lower() not in _SHEET_SUFFIXES:
@@ -99,9 +99,9 @@ def run(args) -> int:
         raise InputError(f"--columns must be at least 1, got {args.columns}")
     load_scene(args.scene)  # a bad --scene fails before any work
     renders = args.renders or args.out.with_name(f"{args.out.stem}-renders")
-    variant = select_variant(args.variant)
+    variant = setup(args.variant)
     stills = StillRenderer.shared(variant)
-    rig = stills.rig(args.rig)
+    face = stills.face(args.rig)
     bar = tqdm(total=len(requests), unit="still", desc="compare", file=sys.stderr, disable=len(requests) < 2)
 
     def progress(i, req):
@@ -109,7 +109,7 @@ def run(args) -> int:
             bar.update(1)
         bar.set_postfix_str(req.expr)
 
-    pairs = render_pairs(requests, stills, rig, scene=args.scene, res=res, spp=args.spp, seed=args.seed,
+    pairs = render_pairs(requests, stills, face, scene=args.scene, res=res, spp=args.spp, seed=args.seed,
                          renders_dir=renders, progress=progress)
     bar.update(1)
     bar.close()

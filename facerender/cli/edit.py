@@ -26,18 +26,15 @@ def add_arguments(p):
 
 
 def build(rig_path=None, workdirs=None, host="127.0.0.1", port=8080, density=EDIT_DENSITY, verbose=False):
-    """Load the rig, tessellate its mask and start the server; returns the EditorApp."""
+    """Load the rig as a face and start the server; returns the EditorApp."""
     from ..editor.app import EditorApp
     from ..editor.state import EditorState
     from ..editor.workdirs import Workdirs
-    from ..muscles import load_rig
-    from ..skin.tessellate import tessellate
+    from ..skin.tessellate import check_density
+    from .options import load_face
 
     dirs = Workdirs(workdirs or [Path.cwd()])
-    rig = load_rig(rig_path)
-    if density < 64:
-        raise InputError(f"--density: expected at least 64 vertices, got {density}")
-    state = EditorState(rig, tessellate(rig.mask, density=density))
+    state = EditorState(load_face(rig_path, check_density(density, "--density")))
     try:
         return EditorApp(state, dirs, host=host, port=port, verbose=verbose)
     except OSError as exc:

@@ -13,14 +13,15 @@ def add_arguments(p):
 
 def run(args) -> int:
     from .. import __version__, paths
-    from ..render import LIBLLVM
     from ..render.scene import scene_names
+    from ..render.setup import libllvm
     from ..render.variant import choose_variant
 
+    llvm = libllvm()  # before drjit is imported
     import drjit as dr
     import mitsuba as mi
 
-    _, why = choose_variant(args.variant)
+    _, why = choose_variant(args.variant, llvm)
     rows = [
         ("facerender", __version__),
         ("python", sys.version.split()[0]),
@@ -28,7 +29,7 @@ def run(args) -> int:
         ("drjit", dr.__version__),
         ("variants", ", ".join(mi.variants())),
         ("chosen", why),
-        ("libLLVM", LIBLLVM or "none >= 16 found (LLVM variants unusable)"),
+        ("libLLVM", llvm or "none >= 16 found (LLVM variants unusable)"),
         ("data", str(paths.data_dir())),
         ("rig", str(paths.default_rig())),
         ("mask", str(paths.default_mask())),

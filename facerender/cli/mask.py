@@ -19,7 +19,11 @@ def add_arguments(p):
     p.add_argument("--name", default=None, help="name of the new mask")
     for f in fields(Conformation):
         lo, hi = RANGES[f.name]
-        p.add_argument(f"--{f.name.replace('_', '-')}", type=float, default=1.0, metavar="F", help=f"factor in [{lo}, {hi}] (1 = unchanged)")
+        p.add_argument(_option(f.name), type=float, default=1.0, metavar="F", help=f"factor in [{lo}, {hi}] (1 = unchanged)")
+
+
+def _option(name: str) -> str:
+    return "--" + name.replace("_", "-")
 
 
 def run(args) -> int:
@@ -27,10 +31,12 @@ def run(args) -> int:
 
     if args.out.suffix.lower() != ".spl":
         raise InputError(f"--out must name a .spl file, got {args.out}")
-    try:
-        k = Conformation(**{f.name: getattr(args, f.name) for f in fields(Conformation)})
-    except ValueError as exc:
-        raise InputError(f"--{str(exc).replace('_', '-')}") from None
+    for f in fields(Conformation):
+        lo, hi = RANGES[f.name]
+        value = getattr(args, f.name)
+        if not lo <= value <= hi:  # NaN fails too
+            raise InputError(f"{_option(f.name)} must be in [{lo}, {hi}], got {value}")
+    k = Conformation(**{f.name: getattr(args, f.name) for f in fields(Conformation)})
     patch = conform(read_spl(args.source or default_mask()), k)
     if args.name:
         patch = replace(patch, name=args.name)

@@ -28,34 +28,33 @@ def add_arguments(p):
 
 def run(args) -> int:
     from ..meshio import MESH_FORMATS, write_control_points, write_mesh
-    from ..muscles import load_rig
-    from ..muscles.facs import parse_facs
+    from ..skin.tessellate import check_density
+    from .options import load_face, parse_res
 
     suffix = args.out.suffix.lower()
     if suffix not in MESH_FORMATS + _STILLS:
         raise InputError(f"--out must end in .obj, .ply, .exr or .png, got {args.out.name!r}")
-    if args.density is not None and args.density < 64:
-        raise InputError(f"--density must be at least 64, got {args.density}")
-    rig = load_rig(args.rig)
-    pose = parse_facs(args.expr, rig)
-    control_points = rig.control_points(pose)
+    density = None if args.density is None else check_density(args.density, "--density")
+    if suffix in _STILLS:
+        from ..render.settings import RenderSettings
+
+        w, h = parse_res(args.res)
+        aovs = tuple(a for a in (args.aov or "").split(",") if a)
+        settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, scene=args.scene, aovs=aovs,
+                                  variant=args.variant, density=density)
+    face = load_face(args.rig, density)
+    pose = face.pose(args.expr)
     if args.control_points:
-        write_control_points(args.control_points, control_points)
+        write_control_points(args.control_points, face.rig.control_points(pose))
     if suffix in MESH_FORMATS:
-        from ..skin.tessellate import tessellate
-
-        skin = tessellate(rig.mask, args.density)
-        positions, normals = skin.evaluate(control_points)
-        write_mesh(args.out, positions, normals, skin.uv, skin.faces)
-        print(f"wrote {args.out} ({skin.n_vertices} vertices, {len(skin.faces)} triangles)")
+        skin = face.shape(pose)["skin"]
+        write_mesh(args.out, skin.positions, skin.normals, skin.uv, skin.faces)
+        print(f"wrote {args.out} ({len(skin.positions)} vertices, {len(skin.faces)} triangles)")
         return 0
-    from ..render.pipeline import render_still
-    from ..render.variant import select_variant
+    from ..render import setup
+    from ..render.still import render_still
 
-    # render_still checks --res, --spp, --seed and the AOV names (RenderSettings).
-    aovs = tuple(a for a in (args.aov or "").split(",") if a)
-    select_variant(args.variant)
-    render_still(rig, pose, args.out, scene=args.scene, res=args.res, spp=args.spp, seed=args.seed, aovs=aovs,
-                 quiet=False)
+    setup(args.variant)
+    render_still(face, pose, args.out, settings)
     print(f"wrote {args.out}")
     return 0

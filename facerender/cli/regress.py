@@ -46,9 +46,9 @@ def run(args) -> int:
                              f"{', '.join(c.name for c in manifest.cases)}", manifest.path)
         manifest = Manifest(manifest.path, manifest.goldens, tuple(c for c in manifest.cases if c.name in args.case))
 
-    from ..render.variant import select_variant
+    from ..render import setup
 
-    variant = select_variant(args.variant)
+    variant = setup(args.variant)
     stills = StillRenderer.shared(variant)
     n = len(manifest.cases)
     done = []

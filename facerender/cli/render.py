@@ -34,8 +34,9 @@ def add_arguments(p):
 
 def settings_from_args(args):
     """RenderSettings from the preset, the scene file's [render] table and the options."""
-    from ..render.pipeline import PRESETS, RenderSettings, parse_res
     from ..render.scene import load_scene
+    from ..render.settings import PRESETS, RenderSettings
+    from .options import parse_res
 
     scene = args.scene or "studio"
     spec = load_scene(scene)
@@ -60,24 +61,27 @@ def settings_from_args(args):
 
 
 def run(args) -> int:
-    from ..render.pipeline import render_sequence
+    from ..files.scr import read_script
+    from ..jobs.render import render_frames
+    from ..motion import Timeline
+    from .options import load_face, parse_frames
 
     if not args.script.is_file():
         raise InputError("script not found", args.script)
-    if args.rig is not None and not args.rig.is_file():
-        raise InputError("rig name file not found", args.rig)
     settings = settings_from_args(args)
     if args.frames is not None:
-        from ..render.pipeline import parse_frames
-
-        parse_frames(args.frames, 1 << 30)  # syntax and order now; the range once the script is read
+        parse_frames(args.frames, 1 << 62)  # syntax and order now; the range once the script is read
     if args.format == "exr":
-        from ..render.variant import choose_variant
+        from ..render import setup
 
-        choose_variant(settings.variant)  # an unusable --variant fails before the rig is read
-    result = render_sequence(args.script, args.out, rig=args.rig, settings=settings, frames=args.frames,
-                             fmt=args.format, resume=args.resume, previews=not args.no_preview,
-                             progress=not args.quiet)
+        setup(settings.variant)  # an unusable --variant fails before the rig is read
+    face = load_face(args.rig, settings.density)
+    timeline = Timeline(read_script(args.script, face.rig), face.rig)
+    frames = parse_frames(args.frames, len(timeline))
+    result = render_frames(face, timeline, args.out, settings=settings, frames=frames, fmt=args.format,
+                           resume=args.resume, previews=not args.no_preview, progress=not args.quiet,
+                           script=str(args.script),
+                           script_text=args.script.read_text(encoding="utf-8", errors="replace"))
     what = "meshes" if args.format != "exr" else "frames"
     skipped = f", {len(result.skipped)} already complete" if result.skipped else ""
     print(f"facerender render: {len(result.rendered)} {what} written to {args.out}{skipped}", file=sys.stderr)

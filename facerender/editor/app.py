@@ -237,9 +237,9 @@ class EditorApp(Panels):
     def push_mesh(self) -> None:
         """Send the face (and, in molder mode, the control grid) for the current state."""
         with self.lock:
-            cp = self.state.control_points()
-            pos = self.state.mesh.evaluate(cp)[0]
-            self.face.vertices = pos.astype(np.float32)
+            shape = self.state.shape()
+            cp = shape.control_points
+            self.face.vertices = np.asarray(shape["skin"].positions, np.float32)
             if self.molder_mode.value:
                 self.grid.points = self._grid_segments(cp)
                 self.points.batched_positions = cp.reshape(-1, 3).astype(np.float32)

@@ -301,7 +301,6 @@ class Panels:
         spp = int(self.spp_in.value)
         with self.lock:
             pose = self.state.zippers.pose()
-            mask = self.state.molder.molded_patch()
         cam = client.camera if client is not None else None
         camera = self.camera.render_camera() if cam is None else (
             tuple(cam.position), tuple(cam.look_at), tuple(camera_up(cam.wxyz)), float(np.degrees(cam.fov)))
@@ -310,7 +309,7 @@ class Panels:
 
         def work(_):
             try:
-                image = self.render_still(pose, path, camera, (w, h), spp, mask)
+                image = self.render_still(pose, path, camera, (w, h), spp)
                 self.still.image = image
                 self.still.visible = True
                 self.notify(client, "rendered", str(path), color="green")
@@ -321,24 +320,15 @@ class Panels:
         self._render_thread = threading.Thread(target=self._guard("render", work), args=(None,), daemon=True)
         self._render_thread.start()
 
-    def render_still(self, pose, path, camera, res, spp, mask=None) -> np.ndarray:
-        """Render with Mitsuba (``facerender.render.render_still``) and write ``path``;
-        returns the sRGB 8-bit preview shown in the page."""
-        from ..render import render_still
-        from ..render.preview import to_srgb8
+    def render_still(self, pose, path, camera, res, spp) -> np.ndarray:
+        """Render the molded face with Mitsuba (``facerender.render.still``) and write
+        ``path``; returns the sRGB 8-bit preview shown in the page."""
+        from ..color import to_srgb8
+        from ..render import setup
+        from ..render.settings import RenderSettings
+        from ..render.still import render_still
 
-        rig = self._rig_for(mask)
-        rgba = render_still(rig, pose, path, res=res, spp=spp, camera=camera)
+        setup(quiet=True)  # the page's first still sets Mitsuba up (the editor starts without it)
+        settings = RenderSettings(width=int(res[0]), height=int(res[1]), spp=int(spp))
+        rgba = render_still(self.state.face_now(), pose, path, settings, camera=camera)
         return to_srgb8(rgba)[..., :3]
-
-    def _rig_for(self, mask):
-        """The rig with the molded mask; the same object while the mask is unchanged, so
-        the renderer keeps its loaded scene between stills."""
-        from dataclasses import replace
-
-        if mask is None or np.array_equal(mask.control_points, self.state.rig.mask.control_points):
-            return self.state.rig
-        key = np.ascontiguousarray(mask.control_points).tobytes()
-        if getattr(self, "_molded_rig", (None, None))[0] != key:
-            self._molded_rig = (key, replace(self.state.rig, mask=mask))
-        return self._molded_rig[1]

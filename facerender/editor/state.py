@@ -9,7 +9,7 @@ draws what these classes answer, so everything the editor decides is testable in
   cursor ray ignoring depth, drag it at constant view depth, tied points together, undo.
 - :class:`Keyframes` — record poses as keyframes; the sequence is a ``Script`` whose
   frames are exactly what ``facerender render`` plays (``frame_lengths``).
-- :class:`EditorState` — the three together with the skin mesh: pose + mask -> mesh.
+- :class:`EditorState` — the three together with the face: pose + molded mask -> shape.
 
 Notes
 -----
@@ -31,7 +31,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..muscles.model import Symmetry
-from ..skin.patch import enforce_ties
+from ..skin.patch import enforce_ties, tie_groups
 from .view import constant_depth_point, ray_distances, ray_line_parameter
 
 __all__ = ["ZipperBoard", "Molder", "Keyframe", "Keyframes", "EditorState", "key_label"]
@@ -172,30 +172,10 @@ class Molder:
     def __init__(self, patch):
         self.patch = patch
         self.rest = np.array(patch.control_points, dtype=np.float64, copy=True)
-        self._groups = self._tie_groups(patch.ties, self.rest.shape[:2])
+        self._groups = tie_groups(patch.ties, self.rest.shape[:2])
         self._undo: list[np.ndarray] = []
         self._drag = None
         self.selected = None
-
-    @staticmethod
-    def _tie_groups(ties, shape) -> dict:
-        """(r, c) -> sorted tuple of every point tied with it (itself included)."""
-        parent = {}
-
-        def find(p):
-            while parent.get(p, p) != p:
-                p = parent[p]
-            return p
-
-        for a, b in ties:
-            ra, rb = find(tuple(a)), find(tuple(b))
-            if ra != rb:
-                parent[ra] = rb
-        members: dict = {}
-        for r in range(shape[0]):
-            for c in range(shape[1]):
-                members.setdefault(find((r, c)), []).append((r, c))
-        return {p: tuple(sorted(g)) for g in members.values() for p in g}
 
     def group(self, index) -> tuple:
         """Every control point tied to ``index`` (it included): they move together."""
@@ -268,6 +248,11 @@ class Molder:
     @property
     def can_undo(self) -> bool:
         return bool(self._undo)
+
+    def push_undo(self) -> None:
+        """Keep the current points as an undo step (before a change made elsewhere)."""
+        self._undo.append(self.rest.copy())
+        del self._undo[:-UNDO_DEPTH]
 
     def molded_patch(self):
         """The mask with the molded points (ties enforced), ready for ``write_spl``."""
@@ -367,37 +352,51 @@ class Keyframes:
 
 
 class EditorState:
-    """Everything the editor holds: the rig, the zippers, the molder, the keyframes and
-    the skin mesh they shape.
+    """Everything the editor holds: the face, the zippers, the molder and the keyframes.
 
     Parameters
     ----------
-    rig : facerender.muscles.Rig
-    mesh : facerender.skin.SkinMesh
-        The tessellated mask (topology fixed; positions re-evaluated per change).
+    face : facerender.face.Face
+        The face as loaded (its skin's tessellation is the page's mesh). The molded face
+        (:meth:`face_now`) is this face on the molder's rest points.
     """
 
-    def __init__(self, rig, mesh):
-        self.rig = rig
-        self.mesh = mesh
-        self.zippers = ZipperBoard(rig)
-        self.molder = Molder(rig.mask)
-        self.keyframes = Keyframes(rig)
-        self._rest_cp = rig.control_points({})
+    def __init__(self, face):
+        self.face = face
+        self.rig = face.rig
+        self.zippers = ZipperBoard(self.rig)
+        self.molder = Molder(self.rig.mask)
+        self.keyframes = Keyframes(self.rig)
+        self._molded = (None, face)
+
+    @property
+    def mesh(self):
+        """The skin's tessellation (fixed topology: ``faces``, ``uv``)."""
+        return self.face.skin
+
+    def face_now(self):
+        """The face on the molder's current mask (eyes re-seated): the one every view,
+        still and save of the editor shows. The same object while the mask is unchanged."""
+        rest = self.molder.rest
+        if np.array_equal(rest, self.rig.mask.control_points):
+            return self.face
+        key = rest.tobytes()
+        if self._molded[0] != key:
+            self._molded = (key, self.face.with_mask(self.molder.molded_patch()))
+        return self._molded[1]
+
+    def shape(self, pose=None):
+        """Every part's shape (:class:`facerender.face.FaceShape`) of the molded face for
+        ``pose`` (default the current one)."""
+        return self.face_now().shape(self.zippers.lengths if pose is None else pose)
 
     def control_points(self, pose=None) -> np.ndarray:
-        """(R, C, 3) float64: the molded mask moved by ``pose`` (default the current one).
-
-        The muscles' displacement is taken from the rig and added to the molded rest
-        points, then ties are enforced: the shape stays a pure function of (mask, pose).
-        """
-        pose = self.zippers.lengths if pose is None else pose
-        moved = self.rig.control_points(pose) - self._rest_cp
-        return enforce_ties(self.molder.rest + moved, self.rig.mask.ties)
+        """(R, C, 3) float64: the molded mask moved by ``pose`` (default the current one)."""
+        return self.shape(pose).control_points
 
     def positions(self, pose=None) -> np.ndarray:
-        """(N, 3) float64: the skin mesh's vertices for ``pose``."""
-        return self.mesh.evaluate(self.control_points(pose))[0]
+        """(N, 3): the skin mesh's vertices for ``pose``."""
+        return self.shape(pose)["skin"].positions
 
     def mesh_hash(self, pose=None) -> str:
         """A short digest of the mesh vertices (float32, as sent to the page)."""
@@ -407,5 +406,5 @@ class EditorState:
         """Mold a mask read from a .spl file (same grid and ties as the rig's)."""
         if patch.shape != self.rig.mask.shape:
             raise InputError(f"the mask's grid is {patch.shape}, the rig's is {self.rig.mask.shape}")
-        self.molder._undo.append(self.molder.rest.copy())
+        self.molder.push_undo()
         self.molder.rest = enforce_ties(np.asarray(patch.control_points, dtype=np.float64), self.rig.mask.ties)

@@ -25,6 +25,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..camera import Camera
+from ..camera import project as _project
+
 __all__ = [
     "SphereCamera",
     "ray_distances",
@@ -47,7 +50,7 @@ class SphereCamera:
     >>> cam = SphereCamera(rho=2.0, theta=0.0, phi=0.0, target=(0.0, 0.0, 0.0))
     >>> cam.position().round(12).tolist()
     [0.0, -2.0, 0.0]
-    >>> cam.forward().round(12).tolist()
+    >>> (cam.forward().round(12) + 0.0).tolist()
     [0.0, 1.0, 0.0]
     """
 
@@ -183,31 +186,17 @@ def ray_line_parameter(line_origin, line_direction, ray_origin, ray_direction) -
 
 
 def project(points, camera_position, camera_forward, camera_up, fov_deg, width, height) -> np.ndarray:
-    """Pixel coordinates of points seen by a pinhole camera (for tests and screenshots).
+    """Pixel coordinates of points seen by the page's camera (for tests and screenshots).
 
-    Parameters
-    ----------
-    points : (..., 3) float64
-    fov_deg : float
-        Vertical field of view in degrees.
-    width, height : int
-        Viewport size in pixels.
+    The page's camera given by position and view direction, projected by
+    :func:`facerender.camera.project` (x right, y down, pixels from the top-left corner).
 
-    Returns
-    -------
-    (..., 2) float64
-        (x right, y down) in pixels, origin at the top-left corner.
+    >>> project([0.0, 0.0, 0.0], [0, -3, 0], [0, 1, 0], [0, 0, 1], 40.0, 800, 600).round(9).tolist()
+    [400.0, 300.0]
     """
-    f = _unit(camera_forward)
-    up = np.asarray(camera_up, dtype=np.float64)
-    right = _unit(np.cross(f, up))
-    up = np.cross(right, f)
-    rel = np.asarray(points, dtype=np.float64) - np.asarray(camera_position, dtype=np.float64)
-    z = rel @ f
-    scale = (height / 2.0) / np.tan(np.radians(fov_deg) / 2.0)
-    x = width / 2.0 + scale * (rel @ right) / z
-    y = height / 2.0 - scale * (rel @ up) / z
-    return np.stack([x, y], axis=-1)
+    pos = np.asarray(camera_position, dtype=np.float64)
+    cam = Camera(tuple(pos), tuple(pos + _unit(camera_forward)), tuple(camera_up), float(fov_deg))
+    return _project(cam, points, (width, height))
 
 
 def _rotation(wxyz) -> np.ndarray:

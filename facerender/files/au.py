@@ -43,6 +43,7 @@ from pathlib import Path
 
 from ..muscles.model import ActionUnit, Affector, Symmetry, Zipper
 from .mus import THESIS_GRID, format_mus, parse_mus
+from ..atomic import write_text
 from .tokens import Tokens, format_float, is_number, resolve_reference
 
 __all__ = ["read_au", "write_au", "format_au"]
@@ -165,6 +166,5 @@ def write_au(path: str | Path, au: ActionUnit, muscles: bool = True) -> None:
                     if written.setdefault(target, mus) != mus:
                         raise ValueError(f"{au.name}: two different muscles would be written to {target}")
         for target, mus in written.items():
-            target.parent.mkdir(parents=True, exist_ok=True)
-            target.write_text(format_mus(mus), encoding="utf-8")
-    path.write_text(format_au(au), encoding="utf-8")
+            write_text(target, format_mus(mus))
+    write_text(path, format_au(au))

@@ -21,6 +21,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..muscles.model import MAX_MUSCLE_POINTS, Muscle
+from ..atomic import write_text
 from .tokens import Tokens, format_float
 
 __all__ = ["read_mus", "write_mus", "THESIS_GRID"]
@@ -85,4 +86,4 @@ def format_mus(muscle: Muscle) -> str:
 
 def write_mus(path: str | Path, muscle: Muscle) -> None:
     """Write ``muscle`` to ``path``; :func:`read_mus` reads back an equal Muscle."""
-    Path(path).write_text(format_mus(muscle), encoding="utf-8")
+    write_text(path, format_mus(muscle))

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError
+from ..atomic import write_text
 from .tokens import Tokens, is_number, resolve_reference
 
 __all__ = ["NameFile", "read_names", "write_names", "format_names"]
@@ -78,4 +79,4 @@ def format_names(names: NameFile) -> str:
 def write_names(path: str | Path, names: NameFile) -> None:
     """Write ``names`` to ``path`` with the references as they are; a name file written
     into its own folder reads back equal (:func:`read_names`)."""
-    Path(path).write_text(format_names(names), encoding="utf-8")
+    write_text(path, format_names(names))

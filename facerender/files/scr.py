@@ -11,8 +11,8 @@
             displacement  total change of length (float)
 
 Values may stand one a line, exactly as A.2.1 lays them out, or several a line; ``#``
-starts a comment. A script is checked against a rig's AUs (by default the bundled
-rig's): an unknown AU, a side the AU lacks, or a length outside [0, zipmax] stops with
+starts a comment. A script is checked against the AUs of the rig it is read for: an
+unknown AU, a side the AU lacks, or a length outside [0, zipmax] stops with
 ``FILE:LINE: ...``. The curve the moves follow is :mod:`facerender.motion`'s.
 """
 
@@ -21,33 +21,22 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import InputError
-from ..motion import LENGTH_ATOL, Move, Scene, Script, _scene_moves
-from ..muscles.model import Rig
+from ..motion import Move, Scene, Script, check_move, scene_moves
+from ..atomic import write_text
 from .tokens import Tokens, format_float
 
 __all__ = ["read_script", "write_script", "format_script"]
 
 
-class _Units:
-    """The AUs of a rig without its mask: enough to check a script."""
+def read_script(path: str | Path, rig) -> Script:
+    """Read a script and check it against ``rig``'s Action Units.
 
-    def __init__(self, action_units):
-        self.action_units = tuple(action_units)
-
-    action_unit = Rig.action_unit
-    au_names = Rig.au_names
-
-
-def _default_units() -> _Units:
-    from ..paths import default_rig
-    from .au import read_au
-    from .names import read_names
-
-    return _Units(read_au(p) for p in read_names(default_rig()).au_paths())
-
-
-def read_script(path: str | Path, rig=None) -> Script:
-    """Read a script and check it against ``rig`` (default: the bundled rig's AUs).
+    Parameters
+    ----------
+    path : str or Path
+    rig : facerender.muscles.Rig or facerender.muscles.ActionUnits
+        What the moves must fit: a script means nothing without the AUs it moves, so
+        there is no default (the commands pass the rig they use).
 
     Returns
     -------
@@ -62,7 +51,7 @@ def read_script(path: str | Path, rig=None) -> Script:
     """
     path = Path(path)
     tok = Tokens(path, "script")
-    units = rig if rig is not None else _default_units()
+    units = rig
     num_scenes = tok.int("the number of scenes", 1)
     scenes = []
     for s in range(num_scenes):
@@ -91,13 +80,15 @@ def read_script(path: str | Path, rig=None) -> Script:
             x_line = tok.line()
             xstart = tok.float(f"xstart of {what}")
             displacement = tok.float(f"the displacement of {what}")
-            for label, z in (("xstart", xstart), ("xstart + displacement", xstart + displacement)):
-                if not -LENGTH_ATOL <= z <= au.zipmax + LENGTH_ATOL:
-                    raise InputError(f"{what}: {label} = {z:g} outside {au.name}'s [0, {au.zipmax:g}]", path, x_line)
-            moves.append(Move(side, au.name, xstart, displacement))
+            move = Move(side, au.name, xstart, displacement)
+            try:
+                check_move(move, units, what)
+            except InputError as exc:
+                raise InputError(exc.message, path, x_line) from None
+            moves.append(move)
         scene = Scene(num_frames, tuple(moves))
         try:
-            _scene_moves(scene, units)
+            scene_moves(scene, units)
         except InputError as exc:
             raise InputError(f"scene {s + 1}: {exc.message}", path, scene_line) from None
         scenes.append(scene)
@@ -119,4 +110,4 @@ def format_script(script: Script) -> str:
 
 def write_script(path: str | Path, script: Script) -> None:
     """Write ``script``; :func:`read_script` reads back an equal Script."""
-    Path(path).write_text(format_script(script), encoding="utf-8")
+    write_text(path, format_script(script))

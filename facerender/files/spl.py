@@ -38,6 +38,8 @@ from pathlib import Path
 import numpy as np
 
 from ..skin.patch import EyeGlobe, SplinePatch, TrimCurve
+from ..skin.trim import check_trims
+from ..atomic import write_text
 from .tokens import Tokens, format_float
 
 __all__ = ["MAGIC", "read_spl", "write_spl", "format_spl"]
@@ -125,7 +127,7 @@ def read_spl(path: str | Path) -> SplinePatch:
         pts = np.array([tok.vector(f"hole {hname} point {i}", 2) for i in range(count)])
         if np.any(pts <= 0) or np.any(pts >= 1):
             raise tok.error(f"expected hole {hname}'s points strictly inside (0, 1)", line)
-        holes.append(TrimCurve(hname, pts, order))
+        holes.append(TrimCurve(hname, pts, order, where=(tok.path, line)))
 
     _keyword(tok, "eyes")
     eyes = []
@@ -140,6 +142,7 @@ def read_spl(path: str | Path) -> SplinePatch:
         eyes.append(EyeGlobe(ename, center, radius))
     _keyword(tok, "end")
     tok.expect_end("patch file")
+    check_trims(holes)
     return SplinePatch(name, P, u_knots, v_knots, tuple(ties), tuple(holes), tuple(eyes))
 
 
@@ -178,9 +181,4 @@ def format_spl(patch: SplinePatch) -> str:
 
 def write_spl(patch: SplinePatch, path: str | Path) -> Path:
     """Write ``patch`` to ``path`` (atomically: a temporary file, then a rename)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(format_spl(patch), encoding="utf-8")
-    tmp.replace(path)
-    return path
+    return write_text(path, format_spl(patch))

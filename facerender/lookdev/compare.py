@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import write_text
+from ..color import save_image
 from ..errors import InputError
 from . import framing
 from .photo import face_box, read_photo
@@ -89,26 +91,24 @@ def frame_render(photo: np.ndarray, camera, positions, eye_centers, size, photo_
     return framing.similarity_from_boxes(framing.projected_box(camera, positions, size), face_box(photo, what))
 
 
-def render_pairs(requests, stills, rig, *, scene: str, res, spp: int, seed: int, renders_dir: Path | None = None,
+def render_pairs(requests, stills, face, *, scene: str, res, spp: int, seed: int, renders_dir: Path | None = None,
                  progress=None) -> list[Pair]:
     """Render every request and frame it like its photograph.
 
     Parameters
     ----------
     stills : facerender.lookdev.stills.StillRenderer
-    rig : Rig
+    face : facerender.face.Face
     renders_dir : Path, optional
         Where each render is written as an EXR (:func:`render_name`).
     progress : callable(i, request), optional
         Called before each render.
     """
-    from ..muscles.facs import parse_facs
-
     photos = [read_photo(r.photo) for r in requests]  # a bad photograph stops before any render
     poses = []
     for r in requests:
         try:
-            poses.append(parse_facs(r.expr, rig))
+            poses.append(face.pose(r.expr))
         except InputError as exc:
             raise InputError(f"--expr {r.expr!r}: {exc}") from None
     pairs = []
@@ -116,23 +116,19 @@ def render_pairs(requests, stills, rig, *, scene: str, res, spp: int, seed: int,
         if progress is not None:
             progress(i, req)
         exr = None if renders_dir is None else Path(renders_dir) / render_name(i, req.expr)
-        rgba, renderer = stills.render(rig, pose, exr, scene=scene, res=res, spp=spp, seed=seed,
-                                       attributes={"expression": req.expr, "photo": req.photo.name})
-        positions, _ = renderer.shape(pose)
-        eyes = [e.center for e in renderer.eyes]
-        t = frame_render(photo, renderer.camera, positions, eyes, tuple(res), req.eyes, str(req.photo))
-        pairs.append(Pair(photo, rgba, t, code=req.expr, caption=req.caption))
+        still = stills.render(face, pose, exr, scene=scene, res=res, spp=spp, seed=seed,
+                              attributes={"expression": req.expr, "photo": req.photo.name})
+        positions = still.shape["skin"].positions
+        eyes = [face_shape.center for name, face_shape in still.shape if face.part(name).material == "eye"]
+        t = frame_render(photo, still.camera, positions, eyes, tuple(res), req.eyes, str(req.photo))
+        pairs.append(Pair(photo, still.rgba, t, code=req.expr, caption=req.caption))
     return pairs
 
 
 def make_sheet(pairs, out: Path, cell_height: int, columns: int | None = None, title: str = ""):
     """Lay out ``pairs`` and write the sheet to ``out`` (any format Pillow writes); the placements."""
     sheet, placements = layout_sheet(pairs, cell_height=cell_height, columns=columns, title=title)
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.partial{out.suffix}")
-    sheet.save(tmp)
-    tmp.replace(out)
+    save_image(out, sheet)
     return placements
 
 
@@ -152,5 +148,5 @@ def write_layout(path: Path, requests, pairs, placements, renders_dir: Path | No
             "transform": np.asarray(pair.transform).round(9).tolist(),
         })
     path = Path(path)
-    path.write_text(json.dumps({"pairs": rows}, indent=1) + "\n", encoding="utf-8")
+    write_text(path, json.dumps({"pairs": rows}, indent=1) + "\n")
     return path

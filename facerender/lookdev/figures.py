@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..color import save_image
 from .compare import THESIS_FIGURES
 from .synthetic import draw_photo
 
@@ -23,14 +24,12 @@ __all__ = ["write_stand_ins", "main"]
 
 def write_stand_ins(folder: Path, size=(240, 300)) -> list[tuple[Path, str, str]]:
     """Draw one stand-in photograph a figure into ``folder``: [(png, expr, caption)]."""
-    from PIL import Image
-
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     out = []
     for i, (expr, caption) in enumerate(THESIS_FIGURES):
         png = folder / f"fig7.{i + 1}.png"
-        Image.fromarray(np.round(draw_photo(expr, size, seed=i).image * 255).astype(np.uint8)).save(png)
+        save_image(png, np.round(draw_photo(expr, size, seed=i).image * 255).astype(np.uint8))
         out.append((png, expr, caption))
     return out
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..camera import project
 from .photo import Box
 
 __all__ = ["similarity_from_boxes", "similarity_from_points", "apply", "compose_scale", "warp", "project", "projected_box"]
@@ -95,41 +96,6 @@ def warp(image, transform, size: tuple[int, int], order: int = 1, fill=None) -> 
         kw = {"mode": "nearest"} if fill is None else {"mode": "constant", "cval": float(np.ravel(fill)[c])}
         out[..., c] = ndimage.affine_transform(img[..., c], a, offset=off, output_shape=(h, w), order=order, **kw)
     return out
-
-
-def project(camera, points, size: tuple[int, int]) -> np.ndarray:
-    """Pixel coordinates of world points seen by a pinhole ``camera``: (N, 2) float64.
-
-    Parameters
-    ----------
-    camera : facerender.render.scene.Camera
-        ``origin``, ``target``, ``up``, ``fov`` (vertical, degrees), as Mitsuba's
-        ``look_at`` and ``perspective`` sensor with ``fov_axis = "y"`` use them.
-    points : (N, 3) float
-        World (mask) coordinates.
-    size : (int, int)
-        The image's width and height in pixels.
-
-    Examples
-    --------
-    >>> from types import SimpleNamespace
-    >>> cam = SimpleNamespace(origin=(0, -5, 0), target=(0, 0, 0), up=(0, 0, 1), fov=90.0)
-    >>> (project(cam, [[0, 0, 0], [5, 0, 5]], (100, 100)).round(9) + 0.0).tolist()
-    [[50.0, 50.0], [100.0, 0.0]]
-    """
-    w, h = size
-    o = np.asarray(camera.origin, dtype=np.float64)
-    d = np.asarray(camera.target, dtype=np.float64) - o
-    d /= np.linalg.norm(d)
-    right = np.cross(d, np.asarray(camera.up, dtype=np.float64))
-    right /= np.linalg.norm(right)
-    up = np.cross(right, d)
-    rel = np.atleast_2d(np.asarray(points, dtype=np.float64)) - o
-    depth = rel @ d
-    t = np.tan(np.radians(float(camera.fov)) / 2)
-    x = (rel @ right) / depth / (t * w / h)
-    y = (rel @ up) / depth / t
-    return np.stack([(x + 1) * w / 2, (1 - y) * h / 2], axis=-1)
 
 
 def projected_box(camera, points, size: tuple[int, int]) -> Box:

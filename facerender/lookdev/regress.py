@@ -17,6 +17,8 @@ from typing import Callable
 
 import numpy as np
 
+from ..atomic import atomic_path
+from ..color import save_image
 from . import metrics
 from .manifest import Case, Manifest
 
@@ -76,8 +78,6 @@ def compare_case(case: Case, image: np.ndarray, golden: np.ndarray) -> tuple[met
 
 def write_failure(out_dir: Path, case: Case, render_exr: Path, golden_exr: Path, d: metrics.Difference | None) -> list[Path]:
     """Copy the render and the golden to ``out_dir`` and write the heat maps; the files written."""
-    from PIL import Image
-
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     if render_exr.exists():
@@ -91,7 +91,7 @@ def write_failure(out_dir: Path, case: Case, render_exr: Path, golden_exr: Path,
     if d is not None:
         for suffix, values, vmax in (("flip", d.flip, FLIP_HEAT_MAX), ("delta_e", d.delta_e, DELTA_E_HEAT_MAX)):
             dst = out_dir / f"{case.name}.{suffix}.png"
-            Image.fromarray(metrics.heat_map(values, vmax), "RGB").save(dst)
+            save_image(dst, metrics.heat_map(values, vmax))
             written.append(dst)
     return written
 
@@ -124,9 +124,8 @@ def run_manifest(manifest: Manifest, variant: str, render: RenderFn, read: ReadF
         if update:
             golden.parent.mkdir(parents=True, exist_ok=True)
             existed = golden.exists()
-            tmp = golden.with_name(golden.name + ".tmp")
-            shutil.copyfile(exr, tmp)
-            tmp.replace(golden)
+            with atomic_path(golden) as tmp:
+                shutil.copyfile(exr, tmp)
             outcome = Outcome(case, "updated", golden, message=f"{'rewrote' if existed else 'wrote'} {golden}")
         elif not golden.exists():
             outcome = Outcome(case, "missing", golden, message=f"no golden {golden}; run with --update to create it")

@@ -17,9 +17,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..color import to_srgb8
 from . import framing
 
-__all__ = ["Pair", "Placement", "srgb_encode", "layout_sheet", "CELL_HEIGHT", "GAP", "MARGIN"]
+__all__ = ["Pair", "Placement", "layout_sheet", "CELL_HEIGHT", "GAP", "MARGIN"]
 
 CELL_HEIGHT = 256  # pixels: every photograph is shown this tall
 GAP = 8            # pixels between a photograph and its render, and between pairs
@@ -56,17 +57,6 @@ class Placement:
     scale: float  # sheet pixels per photograph pixel
 
 
-def srgb_encode(linear) -> np.ndarray:
-    """Linear values -> 8-bit sRGB (IEC 61966-2-1), clipped to [0, 1] first.
-
-    >>> srgb_encode([0.0, 0.0031308, 0.2158605, 1.0, 2.0]).tolist()
-    [0, 10, 128, 255, 255]
-    """
-    x = np.clip(np.nan_to_num(np.asarray(linear, dtype=np.float64)), 0.0, 1.0)
-    y = np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
-    return np.round(y * 255).astype(np.uint8)
-
-
 def _display_photo(photo: np.ndarray, height: int):
     from PIL import Image
 
@@ -86,7 +76,7 @@ def _display_render(pair: Pair, size: tuple[int, int], scale: float):
     # continues as its border's median colour (repeating the noisy edge would streak).
     border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
     cell = framing.warp(rgb, framing.compose_scale(pair.transform, scale), size, fill=np.median(border, axis=0))
-    return Image.fromarray(srgb_encode(cell), "RGB")
+    return Image.fromarray(to_srgb8(cell), "RGB")
 
 
 def _font(size: int):

@@ -8,37 +8,25 @@ brows, AU12 pulls the lip corners up and out, each by its intensity letter.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..muscles.facs import parse_terms
 from .photo import Box
 
-__all__ = ["Drawing", "draw_photo", "au_intensities", "INTENSITY"]
-
-#: FACS intensity letters as fractions of the maximum (HapFACS; SPEC.md section 5).
-INTENSITY = {"A": 0.15, "B": 0.30, "C": 0.55, "D": 0.85, "E": 1.0}
-
+__all__ = ["Drawing", "draw_photo", "au_intensities"]
 
 def au_intensities(expr: str) -> dict:
     """``"1+4B"`` -> {(1, "both"): 1.0, (4, "both"): 0.3}; "neutral"/"0" -> {}.
 
-    Sides are "both", "L" or "R" (the subject's left / right).
+    Sides are "both", "L" or "R" (the subject's left / right); the grammar is
+    :func:`facerender.muscles.facs.parse_terms`'.
 
     >>> au_intensities("L12C+1")
     {(12, 'L'): 0.55, (1, 'both'): 1.0}
     """
-    text = expr.strip()
-    if text.lower() in ("neutral", "0", ""):
-        return {}
-    out = {}
-    for token in text.split("+"):
-        m = re.fullmatch(r"\s*([LR]?)(\d+)([A-E]?)\s*", token)
-        if not m:
-            raise ValueError(f"cannot draw {token!r} of {expr!r}")
-        out[(int(m.group(2)), m.group(1) or "both")] = INTENSITY[m.group(3) or "E"]
-    return out
+    return {(t.number, t.side or "both"): t.fraction for t in parse_terms(expr)}
 
 
 @dataclass(frozen=True)

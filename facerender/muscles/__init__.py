@@ -1,8 +1,12 @@
-"""The FACS rig: ActionUnit -> Zipper -> Affector -> Muscle, the Rig, FACS notation."""
+"""The FACS rig: ActionUnit -> Zipper -> Affector -> Muscle, the Rig, FACS notation.
+
+Loading a rig from its files is :func:`facerender.files.rig.load_rig` (files read the
+model; the model never reads files).
+"""
 
 from .facs import format_facs, parse_facs
-from .load import load_rig
-from .model import ActionUnit, Affector, Muscle, Rig, Symmetry, Zipper
+from .model import ActionUnit, ActionUnits, Affector, Muscle, Symmetry, Zipper
+from .rig import Rig
 
-__all__ = ["ActionUnit", "Affector", "Muscle", "Rig", "Symmetry", "Zipper", "load_rig", "parse_facs",
+__all__ = ["ActionUnit", "ActionUnits", "Affector", "Muscle", "Rig", "Symmetry", "Zipper", "parse_facs",
            "format_facs"]

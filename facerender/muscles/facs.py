@@ -18,25 +18,86 @@ from __future__ import annotations
 import re
 from typing import Mapping
 
+from dataclasses import dataclass
+
 from ..errors import InputError
-from .model import Rig, Symmetry
+from .model import Symmetry
 
-__all__ = ["parse_facs", "format_facs", "INTENSITY"]
+__all__ = ["Term", "parse_terms", "parse_facs", "format_facs", "INTENSITY"]
 
+#: FACS intensity letters as fractions of zipmax (HapFACS' levels; SPEC.md section 5).
 INTENSITY = {"A": 0.15, "B": 0.30, "C": 0.55, "D": 0.85, "E": 1.00}
 
-_TERM = re.compile(r"(?P<side>[LR])?(?:AU)?(?P<number>\d+)(?P<level>[A-E])?", re.IGNORECASE)
+_TERM = re.compile(r"(?P<side>[LR])?(?:AU)?(?P<number>[0-9]+)(?P<level>[A-E])?", re.IGNORECASE | re.ASCII)
 _NEUTRAL = ("neutral", "0")
 
 
-def parse_facs(expr: str, rig: Rig) -> dict:
+@dataclass(frozen=True)
+class Term:
+    """One term of a FACS expression: ``"L12B"`` -> side ``"L"``, number 12, level ``"B"``.
+
+    ``side`` is ``"L"``, ``"R"`` or None (every zipper of the AU); ``level`` A-E.
+    """
+
+    text: str
+    side: str | None
+    number: int
+    level: str
+
+    @property
+    def fraction(self) -> float:
+        """The intensity as a fraction of zipmax (:data:`INTENSITY`)."""
+        return INTENSITY[self.level]
+
+
+def parse_terms(expr: str) -> list[Term]:
+    """The terms of a FACS expression, without a rig; [] for ``"neutral"`` / ``"0"``.
+
+    The one reader of the notation's grammar (the rig's poses and the lookdev drawings
+    use it).
+
+    >>> [(t.side, t.number, t.level) for t in parse_terms("L12C+1")]
+    [('L', 12, 'C'), (None, 1, 'E')]
+
+    Raises
+    ------
+    InputError
+        An empty expression, a term that is not ``[L|R]<AU number>[A-E]``, or
+        ``neutral`` beside other terms.
+    """
+    text = str(expr).strip()
+    if text.lower() in _NEUTRAL:
+        return []
+    if not text:
+        raise InputError("empty FACS expression; expected e.g. '1+2', 'L12B' or 'neutral'")
+    terms = []
+    for raw in text.split("+"):
+        term = raw.strip()
+        if term.lower() in _NEUTRAL:
+            raise InputError(f"{term!r} in FACS expression {_short(expr)}: neutral ('0') stands alone")
+        m = _TERM.fullmatch(term)
+        if m is None:
+            raise InputError(f"{_short(term)} in FACS expression {_short(expr)}: expected [L|R]<AU number>[A-E], "
+                             "e.g. 'L12B'")
+        terms.append(Term(term, m["side"].upper() if m["side"] else None, int(m["number"]),
+                          (m["level"] or "E").upper()))
+    return terms
+
+
+def _short(text: str, limit: int = 60) -> str:
+    """``repr`` of ``text``, cut to ``limit`` characters (a message stays one short line)."""
+    text = str(text)
+    return repr(text) if len(text) <= limit else repr(text[:limit]) + f"... ({len(text)} characters)"
+
+
+def parse_facs(expr: str, rig) -> dict:
     """The pose a FACS expression names.
 
     Parameters
     ----------
     expr : str
         ``"1+2+4"``, ``"L12"``, ``"R12C"``, ``"1B+2B+4D"``, ``"neutral"`` / ``"0"``.
-    rig : Rig
+    rig : facerender.muscles.Rig
 
     Returns
     -------
@@ -50,39 +111,26 @@ def parse_facs(expr: str, rig: Rig) -> dict:
         side an AU cannot move alone, or a zipper named twice.
     """
     pose = rig.rest_pose()
-    text = expr.strip()
-    if text.lower() in _NEUTRAL:
-        return pose
-    if not text:
-        raise InputError("empty FACS expression; expected e.g. '1+2', 'L12B' or 'neutral'")
     named: dict = {}
-    for raw in text.split("+"):
-        term = raw.strip()
-        if term.lower() in _NEUTRAL:
-            raise InputError(f"{term!r} in FACS expression {expr!r}: neutral ('0') stands alone")
-        m = _TERM.fullmatch(term)
-        if m is None:
-            raise InputError(f"{term!r} in FACS expression {expr!r}: expected [L|R]<AU number>[A-E], e.g. 'L12B'")
-        name = f"AU{int(m['number'])}"
+    for term in parse_terms(expr):
+        name = f"AU{term.number}"
         try:
             au = rig.action_unit(name)
         except InputError:
-            raise InputError(f"unknown AU {int(m['number'])} in FACS expression {expr!r}; "
+            raise InputError(f"unknown AU {term.number} in FACS expression {_short(expr)}; "
                              f"this rig has {', '.join(rig.au_names())}") from None
-        side = m["side"].upper() if m["side"] else None
-        if side is not None and au.symmetry == Symmetry.MEDIAL:
-            raise InputError(f"{term!r}: {name} is MEDIAL (one zipper); write it without L or R")
-        if side is not None and au.symmetry == Symmetry.ON:
-            raise InputError(f"{term!r}: {name} has symmetry ON, so one side cannot move alone; "
-                             f"write {term[1:]!r}, or set symmetry OFF in its .au file")
-        sides = au.sides if side is None else ((0,) if side == "L" else (1,))
-        level = (m["level"] or "E").upper()
+        if term.side is not None and au.symmetry == Symmetry.MEDIAL:
+            raise InputError(f"{term.text!r}: {name} is MEDIAL (one zipper); write it without L or R")
+        if term.side is not None and au.symmetry == Symmetry.ON:
+            raise InputError(f"{term.text!r}: {name} has symmetry ON, so one side cannot move alone; "
+                             f"write {term.text[1:]!r}, or set symmetry OFF in its .au file")
+        sides = au.sides if term.side is None else ((0,) if term.side == "L" else (1,))
         for s in sides:
             key = (name, s)
             if key in named:
-                raise InputError(f"{term!r}: {name} side {s} is already given by {named[key]!r} in {expr!r}")
-            named[key] = term
-            pose[key] = INTENSITY[level] * au.zipmax
+                raise InputError(f"{term.text!r}: {name} side {s} is already given by {named[key]!r} in {_short(expr)}")
+            named[key] = term.text
+            pose[key] = term.fraction * au.zipmax
     return pose
 
 
@@ -90,7 +138,7 @@ def _letter(fraction: float) -> str:
     return min(INTENSITY, key=lambda k: abs(INTENSITY[k] - fraction))
 
 
-def format_facs(pose: Mapping, rig: Rig) -> str:
+def format_facs(pose: Mapping, rig) -> str:
     """A FACS label for a pose: ``"1+2"``, ``"L12B"``, ``"4C+L12+R12B"``, ``"neutral"``.
 
     Each non-zero zipper gets the intensity letter nearest its length / zipmax (E is

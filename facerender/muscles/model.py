@@ -1,4 +1,4 @@
-"""The muscle model: ActionUnit -> Zipper -> Affector -> Muscle, and the `Rig`.
+"""The muscle model's types: ActionUnit -> Zipper -> Affector -> Muscle.
 
 Mirrors the thesis' structures (ch. 5.2, Appendix A.1) as frozen values, and fixes the
 arithmetic the thesis leaves implicit (SPEC.md section 4; docs/muscles.md):
@@ -14,6 +14,10 @@ arithmetic the thesis leaves implicit (SPEC.md section 4; docs/muscles.md):
   takes part in that rule, and the result moves every point of the group, so tied
   points stay coincident;
 - the shape is a pure function of the pose, never of its history.
+
+The arithmetic itself is :class:`facerender.muscles.rig.Rig`'s; this module holds the
+values it works on, and :class:`ActionUnits`, the lookups every reader of AU names
+(the rig, a script checked against it) shares.
 
 Notes
 -----
@@ -31,15 +35,14 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["Symmetry", "Muscle", "Affector", "Zipper", "ActionUnit", "Rig", "ZipperKey", "side_name"]
+__all__ = ["Symmetry", "Muscle", "Affector", "Zipper", "ActionUnit", "ActionUnits", "ZipperKey", "side_name",
+           "key_text"]
 
 ZipperKey = tuple  # (au_name: str, side: int); side 0 = left, 1 = right
 
@@ -232,251 +235,46 @@ class ActionUnit:
         return [(self.name, s) for s in self.sides]
 
 
-def _tie_roots(ties, shape) -> np.ndarray:
-    """(P,) int: for every flat point index, the point its tie group follows."""
-    rows, cols = shape
-    parent = np.arange(rows * cols)
-    for (r, c), (r2, c2) in ties:
-        a, b = r * cols + c, r2 * cols + c2
-        if a != b:
-            parent[a] = b
-    roots = parent.copy()
-    for p in range(rows * cols):
-        path = [p]
-        while parent[path[-1]] != path[-1]:
-            nxt = int(parent[path[-1]])
-            if nxt in path:  # a cycle of ties (a <-> b): the group follows its smallest member
-                path.append(min(path[path.index(nxt):]))
-                break
-            path.append(nxt)
-        roots[p] = path[-1]
-    return roots
+class ActionUnits:
+    """The Action Units of one rig, looked up by name (``"AU12"``).
 
+    What a script or a FACS expression is checked against; a :class:`Rig` has one.
 
-@dataclass(frozen=True, eq=False)
-class Rig:
-    """A mask and the Action Units that move it: the whole model of one face.
-
-    Attributes
+    Parameters
     ----------
-    mask : facerender.skin.SplinePatch
-    action_units : tuple of ActionUnit
-    source : Path or None
-        The name file it was loaded from.
-
-    Notes
-    -----
-    A dense form is precomputed on construction: for each affector a the displacement
-    per unit contraction of every control point a muscle pulls (with its tie group),
-    ``V[a] (Pa, 3)``, so that a pose costs a few small matrix products
-    (:meth:`control_points`). Rigs compare by identity (the
-    mask holds arrays); ``dataclasses.replace(rig, action_units=...)`` makes a new one.
+    action_units : iterable of ActionUnit
+        Names must not repeat.
     """
 
-    mask: object
-    action_units: tuple
-    source: Path | None = None
-    _dense: dict = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self):
-        object.__setattr__(self, "action_units", tuple(self.action_units))
-        names = [au.name for au in self.action_units]
+    def __init__(self, action_units):
+        self.items = tuple(action_units)
+        names = [au.name for au in self.items]
         if len(set(names)) != len(names):
             raise ValueError(f"AU names repeat in the rig: {names}")
-        rows, cols = self.mask.shape
-        keys = [key for au in self.action_units for key in au.keys()]
-        index = {key: j for j, key in enumerate(keys)}
-        aff_zip, lmin, lmax, vec = [], [], [], []
-        for au in self.action_units:
-            for side, zipper in enumerate(au.zippers):
-                for aff in zipper.affectors:
-                    v = np.zeros((rows * cols, 3))
-                    for mus in aff.muscles:
-                        step = mus.mobility * mus.unit
-                        for r, c in mus.points:
-                            if not (0 <= r < rows and 0 <= c < cols):
-                                raise ValueError(
-                                    f"{au.name}: control point ({r}, {c}) outside the {rows} x {cols} grid"
-                                )
-                            v[r * cols + c] += step
-                    aff_zip.append(index[(au.name, side)])
-                    lmin.append(aff.lmin)
-                    lmax.append(aff.lmax)
-                    vec.append(v.reshape(-1))
-        n_aff = len(aff_zip)
-        select = np.zeros((len(keys), n_aff))
-        select[aff_zip, np.arange(n_aff)] = 1.0
-        roots = _tie_roots(self.mask.ties, (rows, cols))
-        followers = np.flatnonzero(roots != np.arange(rows * cols))
-        # Only the points some muscle pulls, and their tie groups, ever move: work on those.
-        touched = {r * cols + c for au in self.action_units for z in au.zippers for a in z.affectors
-                   for m in a.muscles for r, c in m.points}
-        touched_roots = np.unique(roots[sorted(touched)]) if touched else np.zeros(0, dtype=np.int64)
-        active = np.flatnonzero(np.isin(roots, touched_roots))
-        vec = np.array(vec).reshape(n_aff, rows * cols, 3) if n_aff else np.zeros((0, rows * cols, 3))
-        group = roots[active]
-        dense = dict(
-            keys=keys,
-            index=index,
-            zipmax=np.array([self.action_unit(k[0]).zipmax for k in keys]),
-            aff_zip=np.array(aff_zip, dtype=np.int64),
-            lmin=np.array(lmin),
-            lmax=np.array(lmax),
-            active=active,
-            vec=np.ascontiguousarray(vec[:, active].reshape(n_aff, -1)),
-            select=select,
-            group=(group[:, None] == group[None, :]).astype(np.float64),  # (Pa, Pa)
-            tied=bool(len(followers)),
-            followers=followers,
-            roots=roots[followers],
-            rest=np.asarray(self.mask.control_points, dtype=np.float64).reshape(-1, 3),
-        )
-        object.__setattr__(self, "_dense", dense)
+        self._by_name = {au.name: au for au in self.items}
 
-    # -- lookups -------------------------------------------------------------------
+    def __iter__(self):
+        return iter(self.items)
+
+    def __len__(self) -> int:
+        return len(self.items)
+
     def action_unit(self, name: str) -> ActionUnit:
         """The AU called ``name``; InputError listing the rig's AUs when there is none."""
-        for au in self.action_units:
-            if au.name == name:
-                return au
-        raise InputError(f"unknown AU {name!r}; this rig has {', '.join(self.au_names())}")
+        au = self._by_name.get(name)
+        if au is None:
+            raise InputError(f"unknown AU {name!r}; this rig has {', '.join(self.au_names())}")
+        return au
 
     def au_names(self) -> list[str]:
-        return [au.name for au in self.action_units]
+        return [au.name for au in self.items]
 
     def zipper_keys(self) -> list:
-        """Every zipper key ``(au_name, side)``, in the rig's order (left before right)."""
-        return list(self._dense["keys"])
-
-    def zipper(self, key) -> Zipper:
-        name, side = self._check_key(key)
-        return self.action_unit(name).zippers[side]
-
-    def zipmax(self, key) -> float:
-        return self.action_unit(self._check_key(key)[0]).zipmax
-
-    def marker(self, key, z: float) -> np.ndarray:
-        """(3,) float64: where the marker of zipper ``key`` sits at length ``z``."""
-        return self.zipper(key).marker(z)
-
-    def _check_key(self, key):
-        if key not in self._dense["index"]:
-            try:
-                name, side = key
-            except (TypeError, ValueError):
-                raise InputError(f"a zipper key is (AU name, side), got {key!r}") from None
-            au = self.action_unit(name)
-            raise InputError(f"{name} has no side {side!r}; its sides are {list(au.sides)}")
-        return key
-
-    # -- poses ---------------------------------------------------------------------
-    def rest_pose(self) -> dict:
-        """Every zipper at length 0."""
-        return {key: 0.0 for key in self._dense["keys"]}
-
-    def check_pose(self, pose: Mapping) -> dict:
-        """A full pose (every key) from user input; InputError for an unknown key, a
-        length that is not a number or one outside [0, zipmax]."""
-        full = self.rest_pose()
-        for key, z in pose.items():
-            self._check_key(key)
-            zmax = self.zipmax(key)
-            try:
-                z = float(z)
-            except (TypeError, ValueError):
-                raise InputError(f"zipper {_key_text(key)}: expected a length, got {z!r}") from None
-            if not (0.0 <= z <= zmax):
-                raise InputError(f"zipper {_key_text(key)}: length {z} outside [0, {zmax}]")
-            full[key] = z
-        return full
-
-    def with_length(self, pose: Mapping, key, z: float) -> dict:
-        """A copy of ``pose`` with zipper ``key`` at ``z``, and its partner too when the
-        AU's symmetry is ON (the editor's one-sided drag)."""
-        name, side = self._check_key(key)
-        out = dict(pose)
-        out[key] = float(z)
-        if self.action_unit(name).symmetry == Symmetry.ON:
-            out[(name, 1 - side)] = float(z)
-        return out
-
-    def symmetric(self, pose: Mapping) -> dict:
-        """``pose`` with every ON AU's sides made equal: a side given alone sets both;
-        both given and different is an InputError."""
-        out = dict(pose)
-        for au in self.action_units:
-            if au.symmetry != Symmetry.ON:
-                continue
-            given = {s: pose[(au.name, s)] for s in au.sides if (au.name, s) in pose}
-            values = set(float(v) for v in given.values())
-            if len(values) > 1:
-                raise InputError(f"{au.name} has symmetry ON but its sides differ: {given}")
-            if values:
-                (v,) = values
-                out[(au.name, 0)] = out[(au.name, 1)] = v
-        return out
-
-    def lengths(self, pose: Mapping) -> np.ndarray:
-        """(J,) float64: the pose as a vector in :meth:`zipper_keys` order, clamped to
-        [0, zipmax]. Unknown keys and non-numbers are an InputError."""
-        d = self._dense
-        z = np.zeros(len(d["keys"]))
-        index = d["index"]
-        for key, value in pose.items():
-            j = index.get(key)
-            if j is None:
-                self._check_key(key)
-            z[j] = value
-        if not np.all(np.isfinite(z)):
-            raise InputError(f"zipper lengths must be finite numbers, got {dict(pose)}")
-        return np.clip(z, 0.0, d["zipmax"])
-
-    def _active_displacements(self, pose: Mapping) -> np.ndarray:
-        """(J, Pa, 3): each zipper's summed displacement of the points muscles pull."""
-        d = self._dense
-        z = self.lengths(pose)
-        c = np.clip(z[d["aff_zip"]], d["lmin"], d["lmax"]) - d["lmin"]
-        return ((d["select"] * c) @ d["vec"]).reshape(len(d["keys"]), -1, 3)
-
-    def displacements(self, pose: Mapping) -> np.ndarray:
-        """(J, R*C, 3) float64: each zipper's summed displacement of every point, before
-        zippers combine."""
-        d = self._dense
-        out = np.zeros((len(d["keys"]), len(d["rest"]), 3))
-        out[:, d["active"]] = self._active_displacements(pose)
-        return out
-
-    def control_points(self, pose: Mapping) -> np.ndarray:
-        """The mask's control points moved by the muscles.
-
-        Parameters
-        ----------
-        pose : mapping {(au_name, side): length}
-            Keys not given are 0; lengths are clamped to [0, zipmax] (check user input
-            with :meth:`check_pose` first).
-
-        Returns
-        -------
-        (R, C, 3) float64
-            Rest positions plus the combined displacements, ties enforced.
-        """
-        d = self._dense
-        disp = self._active_displacements(pose)  # (J, Pa, 3)
-        mag = np.sqrt((disp * disp).sum(axis=2))  # (J, Pa)
-        num = (mag[:, :, None] * disp).sum(axis=0)  # sum_j |d_j| d_j
-        den = mag.sum(axis=0)  # sum_j |d_j|
-        if d["tied"]:
-            num = d["group"] @ num
-            den = d["group"] @ den
-        out = np.zeros_like(num)
-        np.divide(num, den[:, None], out=out, where=den[:, None] > 0)
-        points = d["rest"].copy()
-        points[d["active"]] += out
-        if d["tied"]:
-            points[d["followers"]] = points[d["roots"]]
-        return points.reshape(self.mask.control_points.shape)
+        """Every zipper key ``(au_name, side)``, in order (left before right)."""
+        return [key for au in self.items for key in au.keys()]
 
 
-def _key_text(key) -> str:
+def key_text(key) -> str:
+    """``("AU12", 0)`` -> ``"AU12 left"``: a zipper key as messages name it."""
     name, side = key
     return f"{name} {side_name(side) if side in (0, 1) else side}"

@@ -2,7 +2,8 @@
 
 Written with the openexr package (``OpenEXR.File``), which writes the ``chromaticities``
 attribute that ``mi.Bitmap`` cannot. Each file appears complete or not at all: it is
-written to a hidden temporary file in the same folder and renamed over the target.
+written to a hidden temporary file in the same folder and renamed over the target
+(:mod:`facerender.atomic`).
 
 Header attributes (besides the standard ones)
 
@@ -25,13 +26,13 @@ space), ``albedo.R/G/B``.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["REC709_CHROMATICITIES", "write_exr", "read_exr", "read_header", "is_complete", "zipper_attr",
-           "temp_path"]
+from ..atomic import atomic_path
+
+__all__ = ["REC709_CHROMATICITIES", "write_exr", "read_exr", "read_header", "is_complete", "zipper_attr"]
 
 REC709_CHROMATICITIES = (0.64, 0.33, 0.30, 0.60, 0.15, 0.06, 0.3127, 0.3290)
 _LAYER_CHANNELS = {"depth": ("Z",), "normal": ("X", "Y", "Z"), "albedo": ("R", "G", "B")}
@@ -41,12 +42,6 @@ def zipper_attr(key) -> str:
     """Header name of a zipper length: ``("AU12", 0)`` -> ``"zipper.AU12.0"``."""
     au, side = key
     return f"zipper.{au}.{int(side)}"
-
-
-def temp_path(path: Path) -> Path:
-    """The hidden temporary file a frame is written to before the rename."""
-    path = Path(path)
-    return path.with_name(f".{path.name}.partial")
 
 
 def write_exr(path, rgba: np.ndarray, attributes: dict | None = None, layers: dict | None = None) -> Path:
@@ -80,14 +75,8 @@ def write_exr(path, rgba: np.ndarray, attributes: dict | None = None, layers: di
         names = _LAYER_CHANNELS.get(name) or tuple("XYZW"[: arr.shape[2]])
         for i, ch in enumerate(names):
             channels[f"{name}.{ch}"] = np.ascontiguousarray(arr[..., i])
-    tmp = temp_path(path)
-    try:
-        with OpenEXR.File(header, channels) as f:
-            f.write(str(tmp))
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    with atomic_path(path) as tmp, OpenEXR.File(header, channels) as f:
+        f.write(str(tmp))
     return path
 
 

@@ -1,7 +1,10 @@
-"""Materials: the skin preset (on the Phong BSDF) and the eye materials.
+"""Materials: a part's material name -> its BSDF (the skin on the Phong BSDF, the eyes,
+the cavities).
 
 Every function returns a ``mi.load_dict`` BSDF dict for the current variant. The skin is
 wrapped in ``twosided`` so a mask tessellated with either winding shades the same.
+:data:`MATERIALS` maps the names parts give (:attr:`facerender.face.parts.Part.material`)
+to a builder; a new kind of part with a new material adds one entry.
 
 The eye globe is a sphere whose local +z is turned to look along -y (out of the face);
 Mitsuba's sphere maps ``v = theta / pi`` from that pole, so a texture that depends only
@@ -16,7 +19,8 @@ import numpy as np
 
 from .phong import bsdf_dict
 
-__all__ = ["SKIN", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "PUPIL_DEG", "IRIS_DEG"]
+__all__ = ["SKIN", "MATERIALS", "part_bsdf", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "PUPIL_DEG",
+           "IRIS_DEG", "CAVITY_ALBEDO"]
 
 #: The skin preset: a light, slightly ruddy diffuse base and a broad, weak sheen
 #: (kd + ks <= 1 per channel).
@@ -30,6 +34,8 @@ SCLERA = (0.78, 0.74, 0.70)
 IRIS = (0.20, 0.12, 0.06)
 LIMBUS = (0.06, 0.04, 0.03)
 PUPIL = (0.01, 0.01, 0.01)
+#: The inside of the mouth and nostrils: nearly black, as in a photograph.
+CAVITY_ALBEDO = (0.02, 0.012, 0.012)
 
 
 def skin_bsdf(kd=None, ks=None, exponent=None, variant: str | None = None) -> dict:
@@ -81,3 +87,36 @@ def diffuse_bsdf(rgb) -> dict:
     """A plain Lambertian BSDF (backdrops)."""
     return {"type": "diffuse", "reflectance": {"type": "rgb", "value": [float(c) for c in rgb]}}
 
+
+
+def _skin(spec, shape, variant):
+    over = {k: v for k, v in spec.data.get("skin", {}).items() if k in ("kd", "ks", "exponent")}
+    return skin_bsdf(variant=variant, **over)
+
+
+def _eye(spec, shape, variant):
+    iris = spec.data.get("eyes", {}).get("iris")
+    return eye_bsdf(iris, shape.radius) if iris else eye_bsdf(radius=shape.radius)
+
+
+def _cavity(spec, shape, variant):
+    return {"type": "twosided", "bsdf": diffuse_bsdf(CAVITY_ALBEDO)}
+
+
+#: material name -> builder(scene spec, the part's shape, variant) -> BSDF dict.
+MATERIALS = {"skin": _skin, "eye": _eye, "cavity": _cavity}
+
+
+def part_bsdf(material: str, spec, shape, variant: str) -> dict:
+    """The BSDF dict for a part's ``material`` in the look ``spec``.
+
+    Raises
+    ------
+    ValueError
+        A material no builder knows (a part was added without its material).
+    """
+    try:
+        build = MATERIALS[material]
+    except KeyError:
+        raise ValueError(f"no material {material!r}; known: {', '.join(MATERIALS)}") from None
+    return build(spec, shape, variant)

@@ -1,17 +1,17 @@
-"""The mesh bridge: the face built once as an in-memory ``mi.Mesh``, updated in place.
+"""The moving meshes: built once as in-memory ``mi.Mesh`` es, updated in place per frame.
 
-Per frame only the positions and normals change (the topology and uv come from the
-:class:`~facerender.skin.tessellate.SkinMesh`, computed once per mask). The update goes
-through ``mi.traverse(scene)``: ``vertex_positions`` and ``vertex_normals`` are set
-together and ``params.update()`` rebuilds the acceleration structure. The scene is never
-reloaded per frame (reloading leaks, and costs far more; see ``bench/bench_render.py``).
+Per frame only the positions and normals change (the topology and uv are fixed per
+part). The update goes through ``mi.traverse(scene)``: every moving mesh's
+``vertex_positions`` and ``vertex_normals`` are set, then one ``params.update()``
+rebuilds the acceleration structure. The scene is never reloaded per frame (reloading
+leaks, and costs far more; see ``bench/bench_render.py``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["FaceMesh", "mesh_bounds"]
+__all__ = ["SceneMesh", "MeshUpdater", "mesh_bounds"]
 
 
 def mesh_bounds(positions: np.ndarray) -> np.ndarray:
@@ -20,22 +20,22 @@ def mesh_bounds(positions: np.ndarray) -> np.ndarray:
     return np.stack([p.min(axis=0), p.max(axis=0)])
 
 
-class FaceMesh:
-    """The face as a Mitsuba mesh.
+class SceneMesh:
+    """One part's triangle mesh as a Mitsuba mesh.
 
     Parameters
     ----------
+    name : str
+        The mesh's id in the scene (its parameters are ``<name>.vertex_positions``...).
     uv : (N, 2) float
     faces : (F, 3) int
     positions, normals : (N, 3) float
         The first frame's shape.
     bsdf : dict
-        A ``mi.load_dict`` BSDF dict for the skin.
-    name : str
-        The mesh's id in the scene (its parameters are ``<name>.vertex_positions``...).
+        A ``mi.load_dict`` BSDF dict.
     """
 
-    def __init__(self, uv, faces, positions, normals, bsdf: dict, name: str = "face"):
+    def __init__(self, name: str, uv, faces, positions, normals, bsdf: dict):
         import mitsuba as mi
 
         uv = np.asarray(uv, np.float32)
@@ -51,36 +51,51 @@ class FaceMesh:
         params = mi.traverse(self.mesh)
         # The buffers' own types: mi.Float / mi.UInt32 in JIT variants, dynamic arrays
         # (drjit.scalar.ArrayXf / ArrayXu) in scalar ones.
-        self._float = type(params["vertex_positions"])
+        self.float_type = type(params["vertex_positions"])
         params["faces"] = type(params["faces"])(faces.ravel())
-        params["vertex_texcoords"] = self._float(uv.ravel())
-        params["vertex_positions"] = self._float(self._flat(positions))
-        params["vertex_normals"] = self._float(self._flat(normals))
+        params["vertex_texcoords"] = self.float_type(uv.ravel())
+        params["vertex_positions"] = self.float_type(self.flat(positions))
+        params["vertex_normals"] = self.float_type(self.flat(normals))
         params.update()
-        self._mi = mi
-        self._params = None
 
-    def _flat(self, a) -> np.ndarray:
+    def flat(self, a) -> np.ndarray:
+        """``a`` as the contiguous float32 (N * 3,) buffer Mitsuba takes."""
         a = np.asarray(a, np.float32)
         if a.shape != (self.vertex_count, 3):
-            raise ValueError(f"expected ({self.vertex_count}, 3) positions or normals, got {a.shape}")
+            raise ValueError(f"{self.name}: expected ({self.vertex_count}, 3) positions or normals, got {a.shape}")
         return np.ascontiguousarray(a).ravel()
 
-    def attach(self, scene) -> None:
-        """Bind to the loaded scene holding this mesh (updates then go through the scene)."""
-        params = self._mi.traverse(scene)
-        keys = [f"{self.name}.vertex_positions", f"{self.name}.vertex_normals"]
+
+class MeshUpdater:
+    """Sets the moving meshes of a loaded scene from a frame's shapes, in one update.
+
+    Parameters
+    ----------
+    scene : mi.Scene
+        The loaded scene holding ``meshes``.
+    meshes : iterable of SceneMesh
+        The parts whose shape changes with the pose.
+    """
+
+    def __init__(self, scene, meshes):
+        import mitsuba as mi
+
+        self.meshes = list(meshes)
+        params = mi.traverse(scene)
+        keys = [f"{m.name}.{k}" for m in self.meshes for k in ("vertex_positions", "vertex_normals")]
         missing = [k for k in keys if k not in params]
         if missing:
-            raise RuntimeError(f"scene has no parameters {missing}: is the face mesh in it under {self.name!r}?")
+            raise RuntimeError(f"scene has no parameters {missing}: are the moving meshes in it under their names?")
         params.keep(keys)
         self._params = params
 
-    def update(self, positions, normals) -> None:
-        """Set this frame's positions and normals together, then rebuild (one update)."""
-        if self._params is None:
-            raise RuntimeError("FaceMesh.update before attach(scene)")
+    def update(self, shapes: dict) -> None:
+        """Set every moving mesh from ``shapes`` {part name: MeshShape}, then rebuild once."""
+        if not self.meshes:
+            return
         p = self._params
-        p[f"{self.name}.vertex_positions"] = self._float(self._flat(positions))
-        p[f"{self.name}.vertex_normals"] = self._float(self._flat(normals))
+        for m in self.meshes:
+            s = shapes[m.name]
+            p[f"{m.name}.vertex_positions"] = m.float_type(m.flat(s.positions))
+            p[f"{m.name}.vertex_normals"] = m.float_type(m.flat(s.normals))
         p.update()

@@ -32,15 +32,12 @@ exponent    n >= 0                 Phong exponent (higher: tighter highlight)
 from __future__ import annotations
 
 import math
-import sys
 
 from ..errors import InputError
 
 __all__ = ["PLUGIN", "phong_to_beckmann", "check_albedo", "bsdf_dict", "register", "PhongBSDF"]
 
 PLUGIN = "facephong"
-_registered: set[str] = set()
-_noticed = False
 
 
 def phong_to_beckmann(exponent: float) -> float:
@@ -84,17 +81,11 @@ def bsdf_dict(kd, ks, exponent, variant: str | None = None) -> dict:
     """
     import mitsuba as mi
 
-    global _noticed
     check_albedo(kd, ks, exponent)
     variant = variant or mi.variant()
     if variant.startswith(("llvm_", "cuda_")):
         return {"type": PLUGIN, "kd": _rgb(kd, "kd"), "ks": _rgb(ks, "ks"), "exponent": float(exponent)}
     alpha = phong_to_beckmann(exponent)
-    if not _noticed:
-        print(f"facerender: {variant} is a scalar variant; the Python Phong BSDF would be ~90x slower, "
-              f"so skin uses roughplastic (Beckmann alpha = sqrt(2/(n+2)) = {alpha:.3f} for n = {exponent:g})",
-              file=sys.stderr)
-        _noticed = True
     kd3 = _rgb(kd, "kd")
     return {"type": "roughplastic", "distribution": "beckmann", "alpha": alpha,
             "diffuse_reflectance": {"type": "rgb", "value": kd3},
@@ -102,15 +93,14 @@ def bsdf_dict(kd, ks, exponent, variant: str | None = None) -> dict:
 
 
 def register() -> None:
-    """Register ``facephong`` for the current variant (idempotent; JIT variants only)."""
+    """Register ``facephong`` for the current variant (JIT variants only); called by
+    :func:`facerender.render.setup`. Registering again replaces the same plugin."""
     import mitsuba as mi
 
-    variant = mi.variant()
-    if variant in _registered or not variant.startswith(("llvm_", "cuda_")):
+    if not mi.variant().startswith(("llvm_", "cuda_")):
         return
     cls = _make_class()
     mi.register_bsdf(PLUGIN, lambda props: cls(props))
-    _registered.add(variant)
 
 
 def __getattr__(name):

@@ -1,9 +1,8 @@
 """Previews beside the EXRs: sRGB PNGs, a contact sheet and an MP4 of the sequence.
 
-The EXRs are scene-linear; previews are display-referred: linear RGB clipped to [0, 1]
-and encoded with the sRGB transfer function (``colour.cctf_encoding``, IEC 61966-2-1,
-tabulated once), 8 bits. RGB is used as is (Mitsuba's film gives it over black; the backdrop covers the
-frame in both bundled looks).
+The EXRs are scene-linear; previews are display-referred, encoded by
+:mod:`facerender.color` (the one sRGB encoder). RGB is used as is (Mitsuba's film gives
+it over black; the backdrop covers the frame in both bundled looks).
 """
 
 from __future__ import annotations
@@ -13,52 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..color import save_image, to_srgb8, write_png
+
 __all__ = ["to_srgb8", "write_png", "contact_sheet", "write_mp4", "PreviewSink"]
-
-
-def _colour():
-    import warnings
-
-    with warnings.catch_warnings():  # "Matplotlib related API features are not available"
-        warnings.simplefilter("ignore")
-        import colour
-    return colour
-
-
-_LUT_SIZE = 65536
-_lut = None
-
-
-def _srgb_lut() -> np.ndarray:
-    """(65536,) uint8: ``colour.cctf_encoding`` of [0, 1] at 1/65535 steps, rounded.
-
-    A table is 10x faster than encoding every pixel (150 ms a 512x512 frame); at this
-    size its input step moves the output by at most 0.05 of a code value (the curve's
-    slope is at most 12.92), so a pixel is at most one code value off (a rounding tie).
-    """
-    global _lut
-    if _lut is None:
-        enc = _colour().cctf_encoding(np.linspace(0.0, 1.0, _LUT_SIZE), function="sRGB")
-        _lut = np.round(np.clip(enc, 0.0, 1.0) * 255.0).astype(np.uint8)
-    return _lut
-
-
-def to_srgb8(rgba: np.ndarray) -> np.ndarray:
-    """(H, W, 3) uint8 sRGB from scene-linear (H, W, 3 or 4) float."""
-    rgb = np.asarray(rgba, np.float32)[..., :3]  # Mitsuba's RGB is already over black
-    rgb = np.clip(np.nan_to_num(rgb, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
-    return _srgb_lut()[(rgb * (_LUT_SIZE - 1) + 0.5).astype(np.int32)]
-
-
-def write_png(path, rgba: np.ndarray) -> Path:
-    """Write the sRGB preview of a linear frame; returns the path."""
-    from PIL import Image
-
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.partial")
-    Image.fromarray(to_srgb8(rgba)).save(tmp, format="PNG", compress_level=1)  # 4x faster than 6
-    tmp.replace(path)
-    return path
 
 
 def contact_sheet(pngs, path, columns: int | None = None, thumb: int = 160) -> Path | None:
@@ -87,9 +43,7 @@ def _sheet(tiles, path, columns: int | None = None) -> Path:
         x, y = (i % columns) * tw, (i // columns) * (th + 14)
         sheet.paste(im, (x, y))
         draw.text((x + 3, y + th + 1), label, fill=(220, 220, 220))
-    path = Path(path)
-    sheet.save(path)
-    return path
+    return save_image(path, sheet)
 
 
 def write_mp4(pngs, path, fps: int = 24) -> Path | None:
@@ -153,11 +107,8 @@ class PreviewSink:
         from PIL import Image
 
         srgb = to_srgb8(rgba)
-        path = self.png_path(k)
-        tmp = path.with_name(f".{path.name}.partial")
         im = Image.fromarray(srgb)
-        im.save(tmp, format="PNG", compress_level=1)
-        tmp.replace(path)
+        save_image(self.png_path(k), im, compress_level=1)
         if not self.stream:
             return
         th = max(1, round(self.thumb * im.height / im.width))

@@ -1,7 +1,7 @@
 """Scene files (``scenes/*.toml``) and the ``mi.load_dict`` dict built from them.
 
 A scene file holds the look (camera framing, lights, backdrop, materials, default render
-settings); the face mesh and the eye globes are filled in by the pipeline. See
+settings); the face's parts are filled in by the renderer. See
 ``docs/rendering.md`` for the format; ``scenes/studio.toml`` and ``scenes/facs.toml`` are
 the bundled looks.
 
@@ -25,20 +25,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..camera import Camera, fit
 from ..errors import InputError
 from ..paths import scenes_dir
 
-__all__ = ["SceneSpec", "Camera", "load_scene", "scene_names", "fit_camera", "sampler_dict", "build_scene_dict"]
-
-
-@dataclass(frozen=True)
-class Camera:
-    """A pinhole camera: ``origin`` looks at ``target``; ``fov`` vertical, in degrees."""
-
-    origin: tuple
-    target: tuple
-    up: tuple = (0.0, 0.0, 1.0)
-    fov: float = 28.0
+__all__ = ["SceneSpec", "Camera", "load_scene", "scene_names", "fit_camera", "sampler_dict", "build_scene_dict",
+           "look_at"]
 
 
 @dataclass(frozen=True)
@@ -132,31 +124,18 @@ def fit_camera(spec: SceneSpec, bounds: np.ndarray, aspect: float = 1.0) -> Came
     """
     cam = spec.data["camera"]
     fov = float(cam.get("fov", 28.0))
-    up = np.asarray(cam.get("up", [0.0, 0.0, 1.0]), float)
+    up = tuple(cam.get("up", [0.0, 0.0, 1.0]))
     if cam.get("framing", "fit") != "fit":
-        return Camera(tuple(cam["origin"]), tuple(cam["target"]), tuple(up), fov)
-    d = np.asarray(cam["direction"], float)
-    d /= np.linalg.norm(d)
-    right = np.cross(d, up)
-    right /= np.linalg.norm(right)
-    up2 = np.cross(right, d)
-    lo, hi = np.asarray(bounds, float)
-    c = (lo + hi) / 2
-    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]) - c
-    hw = np.abs(corners @ right).max()
-    hh = np.abs(corners @ up2).max()
-    front = -(corners @ d).min()
-    margin = float(cam.get("margin", 1.15))
-    t = math.tan(math.radians(fov) / 2)
-    dist = max(hh, hw / aspect) * margin / t + front
-    return Camera(tuple(c - d * dist), tuple(c), tuple(up2), fov)
+        return Camera(tuple(cam["origin"]), tuple(cam["target"]), up, fov)
+    return fit(cam["direction"], bounds, up=up, fov=fov, aspect=aspect, margin=float(cam.get("margin", 1.15)))
 
 
 # The face's area as the ambient light's "area" in its sampling weight (mask units^2).
 _AMBIENT_AREA = 2.0
 
 
-def _look_at(origin, target, up):
+def look_at(origin, target, up):
+    """``mi.ScalarTransform4f().look_at`` of three points (lists of floats)."""
     import mitsuba as mi
 
     return mi.ScalarTransform4f().look_at(origin=list(map(float, origin)), target=list(map(float, target)),
@@ -175,31 +154,26 @@ def sampler_dict(spp: int) -> dict:
     return {"type": kind, "sample_count": spp}
 
 
-# The inside of the mouth and nostrils: nearly black, as in a photograph.
-_CAVITY_ALBEDO = (0.02, 0.012, 0.012)
-
-
-def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: int, height: int, spp: int,
-                     rfilter: str = "box", max_depth: int | None = None, backings=()) -> dict:
-    """The ``mi.load_dict`` dict of one look with the face and eyes in it.
+def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: int, height: int, spp: int,
+                     rfilter: str = "box", max_depth: int | None = None) -> dict:
+    """The ``mi.load_dict`` dict of one look with the face's parts in it.
 
     Parameters
     ----------
     spec : SceneSpec
-    face : mi.Mesh
-        The face mesh (:class:`~facerender.render.mesh.FaceMesh`'s ``mesh``), its BSDF set.
-    eyes : iterable of EyeGlobe
-        Spheres; each gets the eye material, its pole turned to look along -y.
-    backings : iterable of facerender.skin.orifices.Backing
-        Dark cards behind the mouth and nostrils (the mask is a shell).
+    shapes : dict {part name: shape dict or mi.Mesh}
+        The face's parts as Mitsuba shapes, in the face's order
+        (:func:`facerender.render.parts.part_shape`); their names become the shapes' ids.
     camera : Camera
     width, height, spp : int
     rfilter : {"box", "gaussian"}
         Box + a fixed seed renders bit-identically run to run.
+    max_depth : int, optional
+        Path length; default the scene file's ``render.max_depth`` (6).
     """
     import mitsuba as mi
 
-    from .materials import diffuse_bsdf, eye_bsdf
+    from .materials import diffuse_bsdf
 
     data = spec.data
     depth = int(max_depth or spec.render.get("max_depth", 6))
@@ -209,25 +183,16 @@ def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: i
         "sensor": {
             "type": "perspective", "fov": float(camera.fov), "fov_axis": "y",
             "near_clip": 0.01, "far_clip": 100.0,
-            "to_world": _look_at(camera.origin, camera.target, camera.up),
+            "to_world": look_at(camera.origin, camera.target, camera.up),
             "film": {"type": "hdrfilm", "width": int(width), "height": int(height), "pixel_format": "rgba",
                      "component_format": "float32", "rfilter": {"type": rfilter}},
             "sampler": sampler_dict(spp),
         },
-        "face": face,
     }
-    iris = data.get("eyes", {}).get("iris")
-    for eye in eyes:
-        c = np.asarray(eye.center, float)
-        to_world = _look_at(c, c + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale(float(eye.radius))
-        eye_mat = eye_bsdf(iris, eye.radius) if iris else eye_bsdf(radius=eye.radius)
-        d[f"eye_{eye.name}"] = {"type": "sphere", "to_world": to_world, "bsdf": eye_mat}
-    for card in backings:
-        c = np.asarray(card.center, float)
-        hx, hz = card.half_size
-        tw = _look_at(c, c + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale([hx, hz, 1.0])
-        d[f"backing_{card.name}"] = {"type": "rectangle", "to_world": tw,
-                                     "bsdf": {"type": "twosided", "bsdf": diffuse_bsdf(_CAVITY_ALBEDO)}}
+    for name, shape in shapes.items():
+        if name in d:
+            raise ValueError(f"a part may not be called {name!r}")
+        d[name] = shape
     # Emitters are picked in proportion to their sampling_weight: make it their power,
     # or the weak ones would take as many shadow rays as the key (4x the noise here).
     if "ambient" in data:
@@ -237,7 +202,7 @@ def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: i
     target_default = tuple(camera.target)
     for i, light in enumerate(data.get("light", [])):
         w, h = light["size"]
-        tw = _look_at(light["position"], light.get("target", target_default), [0.0, 0.0, 1.0]) @ \
+        tw = look_at(light["position"], light.get("target", target_default), [0.0, 0.0, 1.0]) @ \
             mi.ScalarTransform4f().scale([w / 2, h / 2, 1.0])
         d[f"light_{light.get('name', i)}"] = {
             "type": "rectangle", "to_world": tw,
@@ -248,6 +213,6 @@ def build_scene_dict(spec: SceneSpec, face, eyes=(), *, camera: Camera, width: i
         b = data["backdrop"]
         w, h = b["size"]
         pos = np.asarray(b["position"], float)
-        tw = _look_at(pos, pos + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale([w / 2, h / 2, 1.0])
+        tw = look_at(pos, pos + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale([w / 2, h / 2, 1.0])
         d["backdrop"] = {"type": "rectangle", "to_world": tw, "bsdf": diffuse_bsdf(b["albedo"])}
     return d

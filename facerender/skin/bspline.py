@@ -63,10 +63,10 @@ def knot_vector(n: int, doubled: tuple[int, ...] = (), degree: int = DEGREE) -> 
 
     Examples
     --------
-    >>> knot_vector(5)
-    array([0. , 0. , 0. , 0. , 0.5, 1. , 1. , 1. , 1. ])
-    >>> knot_vector(8, doubled=(3,))
-    array([0.  , 0.  , 0.  , 0.  , 0.25, 0.5 , 0.5 , 0.75, 1.  , 1.  , 1.  , 1.  ])
+    >>> knot_vector(5).tolist()
+    [0.0, 0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0, 1.0]
+    >>> knot_vector(8, doubled=(3,)).tolist()
+    [0.0, 0.0, 0.0, 0.0, 0.25, 0.5, 0.5, 0.75, 1.0, 1.0, 1.0, 1.0]
     """
     n_interior = n - degree - 1
     if n_interior < 0:

@@ -37,11 +37,15 @@ class TrimCurve:
         Control polygon in (u, v); the curve is the uniform periodic B-spline of
         ``order`` over it (order 4 = cubic, 2 = linear).
     order : int
+    where : (Path or None, int or None)
+        The file and line the curve was read from (errors name them; not compared).
     """
 
     name: str
     points: np.ndarray
     order: int = 4
+    #: (path, line) of the file that gave the curve: where an error about it points.
+    where: tuple = field(default=(None, None), compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -93,21 +97,84 @@ class SplinePatch:
         return replace(self, control_points=enforce_ties(control_points, self.ties))
 
 
+def tie_roots(ties, shape) -> np.ndarray:
+    """(R*C,) int64: for every flat point index ``r * C + c``, its tie group's leader.
+
+    The one definition of tie groups (the muscles, the spline-molder and the patch use
+    it): a group is a connected set of points joined by ties, whatever the order and
+    direction of the pairs; its leader is the member that follows no other point (a tie
+    ``(a, b)`` makes a follow b), the first such in row-major order, or the first member
+    when every member follows another (a cycle). Every member takes the leader's
+    position (:func:`enforce_ties`).
+
+    Parameters
+    ----------
+    ties : iterable of ((r, c), (r2, c2))
+        (r, c) follows (r2, c2).
+    shape : (R, C)
+
+    Examples
+    --------
+    >>> tie_roots([((0, 0), (0, 1)), ((0, 2), (0, 1))], (1, 3)).tolist()
+    [1, 1, 1]
+    >>> tie_roots([((0, 0), (0, 1)), ((0, 1), (0, 0))], (1, 3)).tolist()
+    [0, 0, 2]
+    """
+    rows, cols = shape
+    parent = np.arange(rows * cols)
+
+    def find(p):
+        while parent[p] != p:
+            parent[p] = parent[parent[p]]
+            p = parent[p]
+        return p
+
+    follows = np.zeros(rows * cols, dtype=bool)
+    for (r, c), (r2, c2) in ties:
+        a, b = int(r) * cols + int(c), int(r2) * cols + int(c2)
+        if a == b:
+            continue
+        follows[a] = True
+        ra, rb = find(a), find(b)
+        if ra != rb:
+            parent[max(ra, rb)] = min(ra, rb)
+    group = np.array([find(p) for p in range(rows * cols)])
+    roots = np.arange(rows * cols)
+    for g in np.unique(group):
+        members = np.flatnonzero(group == g)
+        if len(members) > 1:
+            leaders = members[~follows[members]]
+            roots[members] = leaders[0] if len(leaders) else members[0]
+    return roots
+
+
+def tie_groups(ties, shape) -> dict:
+    """(r, c) -> sorted tuple of every point tied with it (itself included), for every
+    point of the grid; the groups of :func:`tie_roots`."""
+    rows, cols = shape
+    roots = tie_roots(ties, shape)
+    members: dict = {}
+    for p, root in enumerate(roots):
+        members.setdefault(int(root), []).append(divmod(p, cols))
+    return {p: tuple(g) for g in members.values() for p in g}
+
+
 def enforce_ties(control_points: np.ndarray, ties) -> np.ndarray:
-    """Copy each tied point's twin onto it, so doubled points stay coincident.
+    """Give every tied point its group leader's position, so doubled points coincide.
 
     Parameters
     ----------
     control_points : (R, C, 3) float64
     ties : iterable of ((r, c), (r2, c2))
-        (r, c) follows (r2, c2).
+        (r, c) follows (r2, c2) (:func:`tie_roots`).
 
     Returns
     -------
     (R, C, 3) float64
         A new array.
     """
-    out = np.array(control_points, dtype=np.float64, copy=True)
-    for (r, c), (r2, c2) in ties:
-        out[r, c] = out[r2, c2]
-    return out
+    P = np.array(control_points, dtype=np.float64, copy=True)
+    R, C = P.shape[:2]
+    flat = P.reshape(R * C, -1)
+    flat[:] = flat[tie_roots(ties, (R, C))]
+    return P

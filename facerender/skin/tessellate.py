@@ -29,12 +29,17 @@ from threadpoolctl import ThreadpoolController
 
 from .bspline import DEGREE, basis_functions, basis_matrix
 from .patch import SplinePatch
-from .trim import point_in_polygon, sample_curve
+from .trim import check_trims, point_in_polygon, sample_curve
 
-__all__ = ["DEFAULT_DENSITY", "SkinMesh", "surface_basis", "tessellate"]
+__all__ = ["DEFAULT_DENSITY", "MIN_DENSITY", "MAX_DENSITY", "SkinMesh", "surface_basis", "tessellate",
+           "check_density"]
 
 #: Default target vertex count: a smooth silhouette at film resolution.
 DEFAULT_DENSITY = 45_000
+#: The density range: below 64 vertices the lattice cannot hold the trims; above 4 M the
+#: per-frame buffers pass a gigabyte.
+MIN_DENSITY = 64
+MAX_DENSITY = 4_000_000
 
 # The per-frame products are small (a few hundred rows): BLAS threads only contend here,
 # badly so on a loaded two-core machine (80 ms instead of 3 ms measured), so each
@@ -222,6 +227,20 @@ def surface_basis(patch: SplinePatch, uv: np.ndarray):
     return mat(bv[0], bu[0]), mat(bv[0], bu[1]), mat(bv[1], bu[0])
 
 
+def check_density(density, what: str = "density") -> int:
+    """``density`` as an int in [MIN_DENSITY, MAX_DENSITY]; InputError naming ``what``
+    (``--density``) otherwise. The one check of a tessellation density."""
+    from ..errors import InputError
+
+    try:
+        n = int(density)
+    except (TypeError, ValueError):
+        raise InputError(f"{what}: expected a whole number of vertices, got {density!r}") from None
+    if n != density or not MIN_DENSITY <= n <= MAX_DENSITY:
+        raise InputError(f"{what} must be a whole number of vertices in [{MIN_DENSITY}, {MAX_DENSITY}], got {density!r}")
+    return n
+
+
 def _lattice_size(density: int, patch: SplinePatch) -> tuple[int, int]:
     # Aspect from the rest mask's extent, so lattice steps are about square on the face.
     P = patch.control_points
@@ -249,9 +268,8 @@ def tessellate(patch: SplinePatch, density: int | None = None, dtype=np.float32)
     -------
     SkinMesh
     """
-    density = DEFAULT_DENSITY if density is None else int(density)
-    if density < 64:
-        raise ValueError(f"density must be at least 64 vertices, got {density}")
+    density = DEFAULT_DENSITY if density is None else check_density(density)
+    check_trims(patch.holes)
     nu, nv = _lattice_size(density, patch)
     lu = np.linspace(0.0, 1.0, nu)
     lv = np.linspace(0.0, 1.0, nv)
@@ -283,6 +301,10 @@ def tessellate(patch: SplinePatch, density: int | None = None, dtype=np.float32)
         hole_seeds.append(poly.mean(axis=0))
         offset += m
 
+    # The border's lattice points always stay: they are the surface's edge, and the trims
+    # keep TRIM_BORDER_MARGIN from it (check_trims), so none lies inside an opening.
+    on_border = (I.ravel() == 0) | (I.ravel() == nu - 1) | (J.ravel() == 0) | (J.ravel() == nv - 1)
+    keep[on_border] = True
     lattice_index = np.flatnonzero(keep)
     L = len(lattice_index)
     trim_uv = np.concatenate(trim_uv) if trim_uv else np.zeros((0, 2))
@@ -298,8 +320,6 @@ def tessellate(patch: SplinePatch, density: int | None = None, dtype=np.float32)
         + [0 * nv + j for j in range(nv - 2, 0, -1)]
     )
     ring_ids = vid[np.array(ring)]
-    if np.any(ring_ids < 0):
-        raise ValueError("a trimming curve reaches the patch border; keep orifices inside the patch")
     border = np.stack([ring_ids, np.roll(ring_ids, -1)], axis=1)
     seg = np.concatenate([border] + [s + L for s in segments]) if segments else border
 
@@ -307,8 +327,9 @@ def tessellate(patch: SplinePatch, density: int | None = None, dtype=np.float32)
     if hole_seeds:
         tri_in["holes"] = np.array(hole_seeds)
     out = triangle.triangulate(tri_in, "pYYQ")
-    if len(out["vertices"]) != len(uv):
-        raise RuntimeError("triangulation added Steiner points; the trimming curves may cross")
+    if len(out["vertices"]) != len(uv) or "triangles" not in out:
+        raise RuntimeError(f"triangulating the mask at density {density} failed although its trims passed "
+                           "check_trims: a bug, please report it with the .spl file")
     faces = out["triangles"][:, [0, 2, 1]].astype(np.int32)  # CCW in (u, v) -> outward (-y)
 
     trim_B, trim_Bu, trim_Bv = (m.astype(dtype) for m in surface_basis(patch, trim_uv))

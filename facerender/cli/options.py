@@ -1,0 +1,59 @@
+"""Command-line values shared by the subcommands: ``--res``, ``--frames``, the rig."""
+
+from __future__ import annotations
+
+from ..errors import InputError
+
+__all__ = ["parse_res", "parse_frames", "load_face"]
+
+
+def parse_res(text: str) -> tuple[int, int]:
+    """``"640x480"`` -> (640, 480); InputError for anything else (``0x10`` included).
+
+    >>> parse_res("640x480")
+    (640, 480)
+    """
+    try:
+        w, h = (int(t) for t in str(text).lower().split("x"))
+    except ValueError:
+        raise InputError(f"--res expects WIDTHxHEIGHT such as 512x512, got {text!r}") from None
+    if w <= 0 or h <= 0:
+        raise InputError(f"--res {text}: width and height must be at least 1 pixel")
+    return w, h
+
+
+def parse_frames(text: str | None, count: int) -> range:
+    """``--frames A:B`` (inclusive; ``A:`` to the end, ``:B`` from 0, ``K`` one frame).
+
+    >>> parse_frames("3:5", 10)
+    range(3, 6)
+
+    Raises InputError when the range is malformed, reversed or outside 0..count-1.
+    """
+    if text is None:
+        return range(count)
+    s = str(text).strip()
+    try:
+        if ":" in s:
+            a, b = s.split(":", 1)
+            lo = int(a) if a.strip() else 0
+            hi = int(b) if b.strip() else count - 1
+        else:
+            lo = hi = int(s)
+    except ValueError:
+        raise InputError(f"--frames expects A:B (inclusive frame numbers), got {text!r}") from None
+    if lo < 0 or hi < lo:
+        raise InputError(f"--frames {text}: need 0 <= A <= B, got A={lo}, B={hi}")
+    if hi >= count:
+        raise InputError(f"--frames {text}: the script has {count} frames (0..{count - 1})")
+    return range(lo, hi + 1)
+
+
+def load_face(rig_path=None, density: int | None = None):
+    """The :class:`facerender.face.Face` of ``--rig`` (default the bundled rig)."""
+    from ..face import Face
+    from ..files.rig import load_rig
+
+    if rig_path is not None and not rig_path.is_file():
+        raise InputError("rig name file not found", rig_path)
+    return Face(load_rig(rig_path), density)

@@ -1,0 +1,162 @@
+"""The Face: a rig (mask + Action Units) and its parts; a pose in, every part's shape out.
+
+This is the one "shape per frame" function of facerender. Every caller (the renderer,
+the mesh export, the editor, lookdev, the exporters) asks a :class:`Face` for
+``face.shape(pose)`` and walks the parts it gets back; none of them evaluates the skin
+or places the eyes on its own.
+
+>>> from facerender.files.rig import load_rig
+>>> face = Face(load_rig(), density=2000)
+>>> [p.name for p in face.parts]
+['skin', 'eye_l', 'eye_r', 'cavity_nostril_l', 'cavity_nostril_r', 'cavity_mouth']
+>>> shape = face.shape("12")
+>>> shape["skin"].positions.shape[1], shape["eye_l"].radius > 0
+(3, True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Mapping
+
+import numpy as np
+
+from ..muscles.facs import parse_facs
+from .geometry import bounds_of
+from .parts import Frame, Part, SkinPart, cavity_parts
+from .parts.eyes import EyePart
+
+__all__ = ["Face", "FaceShape", "default_parts"]
+
+
+@dataclass(frozen=True, eq=False)
+class FaceShape:
+    """Every part's shape for one pose.
+
+    Attributes
+    ----------
+    pose : dict {(au_name, side): length}
+        The full pose.
+    control_points : (R, C, 3) float64
+        The moved mask.
+    parts : dict {name: shape}
+        In the face's part order.
+    framing : tuple of str
+        The parts a camera frames (:attr:`Part.frames_camera`).
+    """
+
+    pose: dict
+    control_points: np.ndarray
+    parts: dict
+    framing: tuple
+
+    def __getitem__(self, name: str):
+        return self.parts[name]
+
+    def __iter__(self):
+        return iter(self.parts.items())
+
+    def bounds(self) -> np.ndarray:
+        """(2, 3) float64: the box a camera frames (the skin and the globes)."""
+        return bounds_of(self.parts[name] for name in self.framing)
+
+
+def default_parts(rig, density: int | None = None) -> list[Part]:
+    """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
+    eye the mask seats, and a dark card behind every other opening."""
+    return [SkinPart(rig.mask, density), *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
+
+
+class Face:
+    """A rig and the parts it shapes.
+
+    Parameters
+    ----------
+    rig : facerender.muscles.Rig
+    density : int, optional
+        The skin's tessellation (vertices, about); default
+        :data:`facerender.skin.tessellate.DEFAULT_DENSITY`.
+    parts : sequence of Part, optional
+        Default :func:`default_parts`.
+    """
+
+    def __init__(self, rig, density: int | None = None, parts=None):
+        self.rig = rig
+        self.density = density
+        self.parts = tuple(parts) if parts is not None else tuple(default_parts(rig, density))
+        names = [p.name for p in self.parts]
+        if len(set(names)) != len(names):
+            raise ValueError(f"part names repeat: {names}")
+
+    # -- what it is ------------------------------------------------------------------
+    @property
+    def mask(self):
+        """The rest mask (``rig.mask``)."""
+        return self.rig.mask
+
+    def part(self, name: str) -> Part:
+        for p in self.parts:
+            if p.name == name:
+                return p
+        raise KeyError(f"no part {name!r}; this face has {', '.join(p.name for p in self.parts)}")
+
+    @property
+    def skin(self):
+        """The skin's tessellation (:class:`facerender.skin.tessellate.SkinMesh`)."""
+        return self.part("skin").mesh
+
+    # -- poses -----------------------------------------------------------------------
+    def pose(self, expr: str | Mapping | None = None) -> dict:
+        """A full, checked pose from FACS notation (``"1+2"``, ``"L12C"``, ``"neutral"``)
+        or a mapping {(au_name, side): length}; None is the rest pose.
+
+        Raises
+        ------
+        InputError
+            Notation the rig cannot make, an unknown zipper, a length outside [0, zipmax].
+        """
+        if expr is None:
+            return self.rig.rest_pose()
+        if isinstance(expr, str):
+            return parse_facs(expr, self.rig)
+        return self.rig.check_pose(expr)
+
+    # -- the shape per frame ---------------------------------------------------------
+    def shape(self, pose: str | Mapping | None = None) -> FaceShape:
+        """Every part's shape for ``pose`` (FACS notation, a mapping, or None for rest).
+
+        A mapping is taken as it is (lengths clamped to [0, zipmax], unknown keys an
+        InputError): check user input with :meth:`pose` first.
+        """
+        if pose is None or isinstance(pose, str):
+            pose = self.pose(pose)
+        frame = Frame(dict(pose), self.rig.control_points(pose), {})
+        for part in self.parts:
+            frame.shapes[part.name] = part.shape(frame)
+        return FaceShape(frame.pose, frame.control_points, frame.shapes,
+                         tuple(p.name for p in self.parts if p.frames_camera))
+
+    def rest_bounds(self) -> np.ndarray:
+        """(2, 3) float64: what a camera frames at rest (:meth:`FaceShape.bounds`)."""
+        return self.shape(None).bounds()
+
+    # -- another mask ----------------------------------------------------------------
+    def with_mask(self, mask) -> "Face":
+        """This face on another rest mask of the same grid and ties (the spline-molder's).
+
+        The eyes are re-seated in the new mask's openings; the skin keeps its
+        tessellation when the knots and trimming curves are the same.
+        """
+        from ..skin.orifices import seat_eyes
+
+        if tuple(mask.shape) != tuple(self.mask.shape):
+            from ..errors import InputError
+
+            raise InputError(f"the mask's grid is {mask.shape}, the rig's is {self.mask.shape}")
+        if mask.eyes:
+            mask = replace(mask, eyes=seat_eyes(mask))
+        face = Face.__new__(Face)
+        face.rig = replace(self.rig, mask=mask)
+        face.density = self.density
+        face.parts = tuple(p.for_mask(mask) for p in self.parts)
+        return face

@@ -1,0 +1,135 @@
+"""A script's frames into a folder: plan the jobs, build the worker, run, write.
+
+:func:`render_script` is ``facerender render``; :func:`render_frames` does the same for
+any pose source (a :class:`~facerender.motion.Timeline` or a list of poses). Both run
+locally (:func:`facerender.jobs.local.run_local`); a cluster runner takes the same jobs,
+worker and sink.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import InputError
+from .plan import PoseList, plan_frames, settings_hash
+
+__all__ = ["RenderResult", "render_script", "render_frames", "FORMATS"]
+
+FORMATS = ("exr", "obj", "ply")
+
+
+@dataclass
+class RenderResult:
+    """What a render did.
+
+    ``rendered`` / ``skipped``: frame numbers; ``timings``: wall seconds per frame by stage
+    (``shape``, ``upload``, ``render``, ``aov``, ``write`` (on the writer thread), ``wait``
+    (the main thread blocked on the writer)), CPU seconds (``cpu_shape``, ``cpu_upload``,
+    ``cpu_render`` (the process, all threads, during render + aov), ``cpu_write`` (the
+    writer thread)), plus ``setup`` and ``previews`` totals.
+    """
+
+    out: Path
+    frames: list = field(default_factory=list)
+    rendered: list = field(default_factory=list)
+    skipped: list = field(default_factory=list)
+    files: list = field(default_factory=list)
+    timings: dict = field(default_factory=dict)
+    variant: str = ""
+
+
+def render_script(script, out, face, *, settings=None, frames=None, fmt: str = "exr", resume: bool = False,
+                  previews: bool = True, progress: bool = True, on_frame=None) -> RenderResult:
+    """Render a .scr script's frames into ``out``: ``frame_0000.exr`` ... plus previews.
+
+    Parameters
+    ----------
+    script : str or Path
+        A .scr script, checked against ``face.rig``.
+    out : str or Path
+        Output folder (created).
+    face : facerender.face.Face
+    settings : RenderSettings, optional
+    frames : range, optional
+        The frames to make (``facerender.cli.options.parse_frames``); None: every frame.
+    fmt : {"exr", "obj", "ply"}
+        ``obj`` / ``ply`` write the face mesh of each frame instead of rendering.
+    resume : bool
+        Skip frames whose file is complete and was made with the same settings.
+    previews : bool
+        sRGB PNGs beside the EXRs (``preview/``), ``contact_sheet.png`` and ``preview.mp4``.
+    progress : bool
+        A tqdm progress bar (frames/s) on stderr.
+    on_frame : callable(k), optional
+        Called after frame k is handed to the writer (tests use it to interrupt).
+    """
+    from ..files.scr import read_script
+    from ..motion import Timeline
+
+    script = Path(script)
+    if not script.is_file():
+        raise InputError("script not found", script)
+    timeline = Timeline(read_script(script, face.rig), face.rig)
+    return render_frames(face, timeline, out, settings=settings, frames=frames, fmt=fmt, resume=resume,
+                         previews=previews, progress=progress, on_frame=on_frame, script=str(script),
+                         script_text=script.read_text(encoding="utf-8", errors="replace"))
+
+
+def render_frames(face, poses, out, *, settings=None, frames=None, fmt: str = "exr", resume: bool = False,
+                  previews: bool = True, progress: bool = True, on_frame=None, script: str = "",
+                  script_text: str = "") -> RenderResult:
+    """Render a pose source as frames 0..len-1 (the work of :func:`render_script`).
+
+    ``poses`` is a :class:`~facerender.motion.Timeline` or a list of poses; ``script`` /
+    ``script_text`` go into the headers and the --resume hash. Other parameters as
+    :func:`render_script`.
+    """
+    from ..render.settings import RenderSettings
+
+    t_setup = time.perf_counter()
+    settings = settings or RenderSettings()
+    if fmt not in FORMATS:
+        raise InputError(f"--format must be exr, obj or ply, got {fmt!r}")
+    if isinstance(poses, (list, tuple)):
+        poses = PoseList(poses)
+    todo = range(len(poses)) if frames is None else frames
+    if len(todo) and (todo[0] < 0 or todo[-1] >= len(poses)):
+        raise InputError(f"--frames {todo[0]}:{todo[-1]}: the script has {len(poses)} frames (0..{len(poses) - 1})")
+    out = Path(out)
+    result = RenderResult(out=out, frames=list(todo))
+
+    if fmt in ("obj", "ply"):
+        from .local import run_local
+        from .sink import MeshSink
+        from .workers import MeshWorker
+
+        jobs, result.skipped = plan_frames(poses, todo, fmt, out, resume=resume)
+        sink = MeshSink(out)
+        setup = time.perf_counter() - t_setup
+        run = run_local(jobs, MeshWorker(face), sink, progress=progress, desc="meshes", on_frame=on_frame,
+                        skipped=len(result.skipped))
+    else:
+        from ..render.exr import is_complete
+        from .local import run_local
+        from .sink import FrameSink
+        from .workers import RenderWorker
+
+        worker = RenderWorker(face, settings, script)
+        result.variant = worker.variant
+        scene_text = worker.renderer.spec.text()
+
+        def hash_of(pose):
+            return settings_hash(settings, worker.variant, script_text, scene_text, face.mask, pose)
+
+        jobs, result.skipped = plan_frames(poses, todo, "exr", out, resume=resume, hash_of=hash_of,
+                                           is_done=is_complete)
+        sink = FrameSink(out, previews, [j.index for j in jobs], len(poses))
+        setup = time.perf_counter() - t_setup
+        run = run_local(jobs, worker, sink, progress=progress, on_frame=on_frame, skipped=len(result.skipped))
+    result.rendered = [j.index for j in jobs]
+    result.files = run["files"]
+    result.timings = run["timings"]
+    result.timings["setup"] = setup
+    return result

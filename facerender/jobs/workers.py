@@ -1,0 +1,93 @@
+"""Workers: the fixed state of a process that turns jobs into results.
+
+A worker is built once (a loaded scene, a tessellated face) and then called once a job.
+:class:`RenderWorker` renders a frame to arrays; :class:`MeshWorker` shapes it and needs
+no renderer. Results are plain data (numpy arrays, dicts), so they can travel between
+processes; a :class:`~facerender.jobs.sink.FrameSink` writes them.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["FrameResult", "MeshResult", "RenderWorker", "MeshWorker"]
+
+
+@dataclass
+class FrameResult:
+    """A rendered frame: ``rgba (H, W, 4) float32``, AOV ``layers``, EXR ``attrs``, and
+    the worker's wall/CPU seconds by stage (``shape``, ``upload``, ``render``, ``aov``,
+    ``cpu_shape``, ``cpu_upload``, ``cpu_render``)."""
+
+    index: int
+    name: str
+    rgba: np.ndarray
+    layers: dict
+    attrs: dict
+    timings: dict = field(default_factory=dict)
+
+
+@dataclass
+class MeshResult:
+    """A shaped frame: the face's shape (:class:`facerender.face.FaceShape`)."""
+
+    index: int
+    name: str
+    shape: object
+    timings: dict = field(default_factory=dict)
+
+
+class RenderWorker:
+    """Renders frames of one face with one renderer (loaded here, once).
+
+    Parameters
+    ----------
+    face : facerender.face.Face
+    settings : facerender.render.settings.RenderSettings
+    script : str
+        The script's name, recorded in every frame's header.
+
+    Mitsuba must be set up in this process first (:func:`facerender.render.setup`).
+    """
+
+    def __init__(self, face, settings, script: str = ""):
+        from ..render.renderer import FaceRenderer
+
+        self.renderer = FaceRenderer(face, settings)
+        self.variant = self.renderer.variant
+        self.script = script
+
+    def __call__(self, job) -> FrameResult:
+        r = self.renderer
+        c0, t0 = time.process_time(), time.perf_counter()
+        shape = r.face.shape(job.pose)
+        c1, t1 = time.process_time(), time.perf_counter()
+        r.update(shape)
+        c2, t2 = time.process_time(), time.perf_counter()
+        rgba = r.render_beauty()
+        t3 = time.perf_counter()
+        layers = r.render_aovs()
+        c4, t4 = time.process_time(), time.perf_counter()
+        attrs = r.header(job.pose)
+        attrs.update(frame=int(job.index), script=self.script)
+        if job.settings_hash is not None:
+            attrs["settingsHash"] = job.settings_hash
+        timings = {"shape": t1 - t0, "upload": t2 - t1, "render": t3 - t2, "aov": t4 - t3,
+                   "cpu_shape": c1 - c0, "cpu_upload": c2 - c1,
+                   "cpu_render": c4 - c2}  # all threads: Mitsuba's, and the writer's meanwhile
+        return FrameResult(job.index, job.name, rgba, layers, attrs, timings)
+
+
+class MeshWorker:
+    """Shapes frames of one face (``--format obj|ply``); needs no renderer."""
+
+    def __init__(self, face):
+        self.face = face
+
+    def __call__(self, job) -> MeshResult:
+        t0 = time.perf_counter()
+        shape = self.face.shape(job.pose)
+        return MeshResult(job.index, job.name, shape, {"shape": time.perf_counter() - t0})

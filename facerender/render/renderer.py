@@ -1,0 +1,157 @@
+"""FaceRenderer: a loaded scene with one face in it; a pose in, an image out.
+
+The scene is loaded once: every part of the face becomes a Mitsuba shape
+(:mod:`facerender.render.parts`), and per frame only the moving meshes are updated in
+place (:class:`~facerender.render.mesh.MeshUpdater`). The shape itself is the face's
+(:meth:`facerender.face.Face.shape`): this module renders, it does not shape.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import __version__
+from ..camera import Camera
+from ..errors import InputError
+from .exr import zipper_attr
+from .materials import part_bsdf
+from .mesh import MeshUpdater
+from .parts import part_shape
+from .scene import build_scene_dict, fit_camera, load_scene, sampler_dict
+from .settings import AOVS, RenderSettings
+from .setup import current_variant
+
+__all__ = ["FaceRenderer", "as_camera"]
+
+
+class FaceRenderer:
+    """Renders poses of one face in one look.
+
+    Parameters
+    ----------
+    face : facerender.face.Face
+    settings : RenderSettings
+    camera : Camera or (origin, target, up, fov), optional
+        None frames the rest face with the scene's camera.
+
+    Raises
+    ------
+    RuntimeError
+        Mitsuba is not set up (:func:`facerender.render.setup` first), or is set up for
+        another variant than ``settings.variant``.
+    """
+
+    def __init__(self, face, settings: RenderSettings, camera=None):
+        import mitsuba as mi
+
+        self.variant = current_variant()
+        if settings.variant is not None and settings.variant != self.variant:
+            raise RuntimeError(f"the settings ask for {settings.variant} but Mitsuba is set up for {self.variant}: "
+                               f"call facerender.render.setup({settings.variant!r}) first")
+        self._mi = mi
+        self.settings = settings
+        self.face = face
+        self.spec = load_scene(settings.scene)
+        rest = face.shape(None)
+        #: The scene's own framing of the rest face (``camera`` overrides it).
+        self.default_camera = fit_camera(self.spec, rest.bounds(), settings.width / settings.height)
+        self.camera = as_camera(camera) if camera is not None else self.default_camera
+        d, moving = self.scene_dict(rest)
+        # Deterministic loading: on several threads (parallel) the emitters and shapes come
+        # out in a varying order, and the merging of identical objects (optimize) varies
+        # too; with them which sample goes where, so the same settings gave different
+        # noise from one load to the next (5 runs in 20 of the render tests here).
+        self.scene = mi.load_dict(d, parallel=False, optimize=False)
+        self.meshes = MeshUpdater(self.scene, moving)
+        self._sensor_params = None
+        self.aov_integrator = None
+        # The scene's sampler takes the AOV pass's count too: keep it one that sampler keeps.
+        self._aov_spp = settings.aov_spp
+        if sampler_dict(settings.spp)["type"] == "multijitter":
+            while sampler_dict(self._aov_spp)["type"] != "multijitter":
+                self._aov_spp -= 1
+        if settings.aovs:
+            spec = ",".join(f"{name}:{AOVS[name]}" for name in settings.aovs)
+            self.aov_integrator = mi.load_dict({"type": "aov", "aovs": spec})
+
+    def scene_dict(self, shape):
+        """The ``mi.load_dict`` dict of this look with the face in ``shape``, and the
+        :class:`~facerender.render.mesh.SceneMesh` es of the parts that move."""
+        entries, moving = {}, []
+        for part in self.face.parts:
+            s = shape[part.name]
+            entry, mesh = part_shape(part.name, s, part_bsdf(part.material, self.spec, s, self.variant))
+            entries[part.name] = entry
+            if mesh is not None and part.moves:
+                moving.append(mesh)
+        st = self.settings
+        d = build_scene_dict(self.spec, entries, camera=self.camera, width=st.width, height=st.height, spp=st.spp,
+                             rfilter=st.rfilter, max_depth=st.max_depth)
+        return d, moving
+
+    def set_camera(self, camera) -> None:
+        """Point the loaded scene's camera elsewhere (no reload)."""
+        mi = self._mi
+        cam = as_camera(camera)
+        if cam == self.camera:
+            return
+        if self._sensor_params is None:
+            self._sensor_params = mi.traverse(self.scene)
+            self._sensor_params.keep(["sensor.to_world", "sensor.x_fov"])
+        p = self._sensor_params
+        aspect = self.settings.width / self.settings.height
+        x_fov = math.degrees(2 * math.atan(math.tan(math.radians(cam.fov) / 2) * aspect))
+        p["sensor.to_world"] = mi.ScalarTransform4f().look_at(origin=list(cam.origin), target=list(cam.target),
+                                                              up=list(cam.up))
+        p["sensor.x_fov"] = x_fov
+        p.update()
+        self.camera = cam
+
+    def update(self, shape) -> None:
+        """Put a frame's shape (:class:`facerender.face.FaceShape`) into the scene."""
+        self.meshes.update(shape.parts)
+
+    def render_beauty(self) -> np.ndarray:
+        """(H, W, 4) float32 RGBA of the scene as it is."""
+        img = self._mi.render(self.scene, spp=self.settings.spp, seed=self.settings.seed)
+        return np.array(img, dtype=np.float32)
+
+    def render_aovs(self) -> dict:
+        """{name: (H, W, k)} from the aov-only pass ({} when no AOVs were asked for)."""
+        if self.aov_integrator is None:
+            return {}
+        img = np.array(self._mi.render(self.scene, integrator=self.aov_integrator, spp=self._aov_spp,
+                                       seed=self.settings.seed), dtype=np.float32)
+        out, i = {}, 0
+        for name in self.settings.aovs:
+            k = 1 if name == "depth" else 3
+            out[name] = img[..., i:i + k]
+            i += k
+        return out
+
+    def render_pose(self, pose):
+        """Shape, update and render one pose: (rgba, aov layers, the shape)."""
+        shape = self.face.shape(pose)
+        self.update(shape)
+        return self.render_beauty(), self.render_aovs(), shape
+
+    def header(self, pose) -> dict:
+        """EXR attributes common to every frame: zipper lengths, variant, spp, seed."""
+        attrs = {zipper_attr(k): float(pose.get(k, 0.0)) for k in self.face.rig.zipper_keys()}
+        attrs.update(variant=self.variant, spp=int(self.settings.spp), seed=int(self.settings.seed),
+                     scene=self.spec.name, software=f"facerender {__version__} / Mitsuba {self._mi.__version__}")
+        return attrs
+
+
+def as_camera(camera) -> Camera:
+    """A :class:`Camera` from a Camera or ``(origin, target, up, fov)``; InputError else."""
+    if isinstance(camera, Camera):
+        return camera
+    try:
+        origin, target, up, fov = camera
+        return Camera(tuple(map(float, origin)), tuple(map(float, target)), tuple(map(float, up)), float(fov))
+    except (TypeError, ValueError):
+        raise InputError(f"camera must be (origin xyz, target xyz, up xyz, fov in (0, 180) degrees), "
+                         f"got {camera!r}") from None

@@ -1,0 +1,89 @@
+"""One pose to an image (and a file): ``facerender pose``, the editor, lookdev."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from ..errors import InputError
+from .cache import LOCK, renderer_for
+from .exr import write_exr
+from .renderer import as_camera
+from .settings import RenderSettings
+
+__all__ = ["Still", "shoot", "render_still", "write_still", "STILL_SUFFIXES"]
+
+STILL_SUFFIXES = (".exr", ".png")
+
+
+class Still(NamedTuple):
+    """A rendered pose: ``rgba (H, W, 4) float32`` scene-linear, AOV ``layers``, the EXR
+    header ``attrs``, the ``camera`` it was seen by and the face's ``shape``."""
+
+    rgba: np.ndarray
+    layers: dict
+    attrs: dict
+    camera: object
+    shape: object
+
+
+def shoot(face, pose, settings: RenderSettings | None = None, camera=None) -> Still:
+    """Render one pose of ``face`` (FACS notation or a pose mapping, checked).
+
+    ``camera`` (a Camera or ``(origin, target, up, fov)``) overrides the scene's framing
+    of the rest face. The loaded scene is cached
+    (:func:`facerender.render.cache.renderer_for`): repeated stills of one face with the
+    same settings only update the meshes and the camera.
+    """
+    settings = settings or RenderSettings()
+    full = face.pose(pose)
+    with LOCK:
+        r = renderer_for(face, settings)
+        r.set_camera(r.default_camera if camera is None else as_camera(camera))
+        rgba, layers, shape = r.render_pose(full)
+        return Still(rgba, layers, r.header(full), r.camera, shape)
+
+
+def write_still(path, still: Still, attributes: dict | None = None) -> Path:
+    """Write ``still`` as ``.exr`` (RGBA, header + ``attributes``, AOV layers) or ``.png``."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix == ".exr":
+        return write_exr(path, still.rgba, {**still.attrs, **(attributes or {})}, still.layers)
+    if suffix == ".png":
+        from ..color import write_png
+
+        return write_png(path, still.rgba)
+    raise InputError(f"a still is written as .exr or .png, got {path.name!r}")
+
+
+def render_still(face, pose, out_path=None, settings: RenderSettings | None = None, camera=None,
+                 attributes: dict | None = None) -> np.ndarray:
+    """Render one pose of ``face`` to an image (:func:`shoot`), and write it if asked.
+
+    Parameters
+    ----------
+    face : facerender.face.Face
+    pose : str or mapping {(au_name, side): length}
+        FACS notation (``"1+2+4"``) or a pose, checked (:meth:`Face.pose`).
+    out_path : str or Path, optional
+        ``.exr`` or ``.png`` (:func:`write_still`); None writes no file.
+    settings : RenderSettings, optional
+        Default 512x512, 64 spp, studio, box filter.
+    camera : Camera or (origin, target, up, fov), optional
+    attributes : dict, optional
+        Extra EXR header attributes.
+
+    Returns
+    -------
+    (H, W, 4) float32
+        Scene-linear RGBA.
+    """
+    if out_path is not None and Path(out_path).suffix.lower() not in STILL_SUFFIXES:
+        raise InputError(f"a still is written as .exr or .png, got {Path(out_path).name!r}")
+    still = shoot(face, pose, settings, camera)
+    if out_path is not None:
+        write_still(out_path, still, attributes)
+    return still.rgba
