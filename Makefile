@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: setup demo test bench browser clean
+.PHONY: setup demo test bench browser node clean
 
 setup: $(STAMP)
 
@@ -22,14 +22,27 @@ browser:
 	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null) \
 	  || echo "warning: could not install chromium; the browser test will be skipped"; }
 
+# Node.js and the Khronos glTF-Validator (npm gltf-validator, pinned in package.json) for
+# the glTF export tests, into the checkout's node_modules/.
+NODE_STAMP := node_modules/.installed
+
+node: $(NODE_STAMP)
+
+$(NODE_STAMP): package.json
+	@command -v npm >/dev/null 2>&1 || { \
+	  echo "installing Debian's nodejs and npm for the glTF validator"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq nodejs npm >/dev/null; }
+	npm install --no-audit --no-fund --silent
+	touch $(NODE_STAMP)
+
 demo: setup
 	$(BIN)/facerender render data/scripts/demo.scr --out out/demo --preset preview
 
-test: setup browser
+test: setup browser node
 	$(BIN)/python -m pytest -q
 
 bench: setup
 	$(BIN)/python -m bench
 
 clean:
-	rm -rf out build *.egg-info
+	rm -rf out build *.egg-info node_modules

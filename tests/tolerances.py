@@ -40,3 +40,11 @@ LANDMARK_ATOL = 0.06
 FLOAT32_ATOL = 1e-5
 # Minimum vertex count of the default tessellation (issue: >= 40,000).
 DEFAULT_MIN_VERTICES = 40_000
+
+# --- exchange (USD, glTF, AU tracks) ------------------------------------------------
+# Points read back from an exported file against the mesh of the same pose (the issue's).
+EXPORT_ROUNDTRIP_ATOL = 1e-5
+# UsdSkel's (or a glTF reader's) blend of the exported shapes against ours: float32 sums.
+BLEND_READBACK_ATOL = 1e-6
+# In-between weights: exact arithmetic on a handful of floats.
+LEVEL_MIX_ATOL = 1e-12
