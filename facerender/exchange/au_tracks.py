@@ -104,11 +104,11 @@ def track_poses(track: AUTrack, rig, fps: float = DEFAULT_FPS,
     for n in mapped:
         au = by_number[n]
         values = np.interp(t, track.times[keep], track.intensities[n][keep])
-        tracks[au] = intensity_fraction(values) * au.zipmax
+        tracks[au.name] = (au.keys(), intensity_fraction(values) * au.zipmax)
     for k in range(1, n_frames):
         pose = rig.rest_pose()
-        for au, lengths in tracks.items():
-            for key in au.keys():
+        for keys, lengths in tracks.values():
+            for key in keys:
                 pose[key] = float(lengths[k])
         poses.append(pose)
     report = TrackReport(track.tool, n_frames, len(track.times), int((~keep).sum()), track.other_faces, mapped,
