@@ -17,7 +17,7 @@ from ..errors import InputError
 __all__ = ["main", "COMMANDS"]
 
 # Order is the order of `facerender --help`.
-COMMANDS = ("render", "pose", "edit", "compare", "regress", "validate", "mask", "info")
+COMMANDS = ("render", "pose", "timeline", "stimuli", "edit", "compare", "regress", "validate", "mask", "info")
 
 
 class _Parser(argparse.ArgumentParser):

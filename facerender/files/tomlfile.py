@@ -1,0 +1,128 @@
+"""Reading our TOML inputs (timelines, stimulus designs) so every error names its line.
+
+``tomllib`` gives values without their lines; :class:`TomlFile` keeps the text and finds
+the line of a table header (``[[event]]`` number i) and of a key inside a table, and its
+``error`` builds the one :class:`~facerender.errors.InputError` the CLI prints as
+``FILE:LINE: what was expected``. Values are checked where they are read (:meth:`number`,
+:meth:`integer`, :meth:`string`, :meth:`strings`).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from pathlib import Path
+
+from ..errors import InputError
+
+__all__ = ["TomlFile"]
+
+
+class TomlFile:
+    """A parsed TOML file and its text.
+
+    Parameters
+    ----------
+    path : str or Path
+    what : str
+        What the file is, for the not-found message (``"timeline"``).
+
+    Raises
+    ------
+    InputError
+        Missing, unreadable or not TOML (with the parser's line).
+    """
+
+    def __init__(self, path: str | Path, what: str):
+        self.path = Path(path)
+        try:
+            self.text = self.path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise InputError(f"{what} not found", self.path) from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise InputError(f"cannot read the {what}: {exc}", self.path) from None
+        try:
+            self.data = tomllib.loads(self.text)
+        except tomllib.TOMLDecodeError as exc:
+            m = re.search(r"line (\d+)", str(exc))
+            raise InputError(f"not valid TOML: {exc}", self.path, int(m.group(1)) if m else None) from None
+        self._lines = self.text.splitlines()
+
+    def error(self, message: str, line: int | None = None) -> InputError:
+        return InputError(message, self.path, line)
+
+    def header_lines(self, name: str) -> list[int]:
+        """1-based lines of each ``[[name]]`` (or ``[name]``) header, in order."""
+        pat = re.compile(rf"^\s*\[\[?\s*{re.escape(name)}\s*\]\]?\s*(#.*)?$")
+        return [i + 1 for i, line in enumerate(self._lines) if pat.match(line)]
+
+    def table_line(self, name: str, index: int = 0) -> int | None:
+        lines = self.header_lines(name)
+        return lines[index] if index < len(lines) else None
+
+    def key_line(self, key: str, after: int | None = None) -> int | None:
+        """The line that sets ``key`` in the table whose header is on line ``after`` (None:
+        the top level, before any header); ``after`` itself when not found."""
+        pat = re.compile(rf"^\s*{re.escape(key)}\s*=")
+        start = after or 0  # 0-based index of the first line after the header
+        for i in range(start, len(self._lines)):
+            if self._lines[i].lstrip().startswith("["):
+                break
+            if pat.match(self._lines[i]):
+                return i + 1
+        return after
+
+    def check_keys(self, table: dict, allowed, where: str, line: int | None) -> None:
+        bad = sorted(set(table) - set(allowed))
+        if bad:
+            raise self.error(f"{where}: unknown key(s) {bad}; expected some of {sorted(allowed)}", line)
+
+    # -- values, checked where they are read ------------------------------------
+    def number(self, table: dict, key: str, line: int | None, lo: float = -math.inf, hi: float = math.inf,
+               default=None, open_lo: bool = False) -> float:
+        if key not in table:
+            if default is None:
+                raise self.error(f"missing {key} (a number)", line)
+            return default
+        v = table[key]
+        kline = self.key_line(key, line)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise self.error(f"{key}: expected a finite number, got {v!r}", kline)
+        if v < lo or v > hi or (open_lo and v == lo):
+            left = "(" if open_lo else "["
+            raise self.error(f"{key}: expected a number in {left}{lo:g}, {hi:g}], got {v!r}", kline)
+        return float(v)
+
+    def integer(self, table: dict, key: str, line: int | None, lo: int = 0, hi: int | None = None,
+                default=None) -> int:
+        if key not in table:
+            if default is None:
+                raise self.error(f"missing {key} (an integer)", line)
+            return default
+        v = table[key]
+        if isinstance(v, bool) or not isinstance(v, int) or v < lo or (hi is not None and v > hi):
+            span = f">= {lo}" if hi is None else f"in [{lo}, {hi}]"
+            raise self.error(f"{key}: expected an integer {span}, got {v!r}", self.key_line(key, line))
+        return v
+
+    def string(self, table: dict, key: str, line: int | None, choices=None, default=None) -> str:
+        if key not in table:
+            if default is None:
+                raise self.error(f"missing {key} (a string)", line)
+            return default
+        v = table[key]
+        if not isinstance(v, str) or not v.strip() or (choices is not None and v not in choices):
+            want = f"one of {', '.join(map(repr, choices))}" if choices is not None else "a non-empty string"
+            raise self.error(f"{key}: expected {want}, got {v!r}", self.key_line(key, line))
+        return v.strip()
+
+    def items(self, table: dict, key: str, line: int | None, kinds=(str,)) -> list:
+        """A list value (a lone value counts as a list of one) whose items are of ``kinds``."""
+        v = table.get(key)
+        v = v if isinstance(v, list) else [v]
+        if not v or any(isinstance(x, bool) or not isinstance(x, kinds) for x in v):
+            names = " or ".join(k.__name__ for k in kinds)
+            raise self.error(f"{key}: expected a non-empty list of {names}, got {table.get(key)!r}",
+                             self.key_line(key, line))
+        return v
