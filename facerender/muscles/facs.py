@@ -21,7 +21,7 @@ from typing import Mapping
 from ..errors import InputError
 from .model import Rig, Symmetry
 
-__all__ = ["parse_facs", "format_facs", "INTENSITY"]
+__all__ = ["parse_facs", "format_facs", "split_facs", "INTENSITY"]
 
 INTENSITY = {"A": 0.15, "B": 0.30, "C": 0.55, "D": 0.85, "E": 1.00}
 
@@ -115,3 +115,25 @@ def format_facs(pose: Mapping, rig: Rig) -> str:
         else:
             terms += [f"{'LR'[s]}{number}{letter}" for s, letter in letters.items()]
     return "+".join(terms) if terms else "neutral"
+
+
+def split_facs(expr: str) -> list[tuple[str | None, int, str | None]]:
+    """The terms of a FACS expression as (side "L"/"R" or None, AU number, letter or None).
+
+    The grammar only (no rig): ``[]`` for neutral; InputError for a term that is not
+    ``[L|R]<AU number>[A-E]``. ``"+".join(f"{s or ''}{n}{l or ''}" ...)`` writes it back.
+
+    >>> split_facs("1+R12c")
+    [(None, 1, None), ('R', 12, 'C')]
+    """
+    text = expr.strip()
+    if text.lower() in _NEUTRAL:
+        return []
+    terms = []
+    for raw in text.split("+"):
+        m = _TERM.fullmatch(raw.strip())
+        if m is None:
+            raise InputError(f"{raw.strip()!r} in FACS expression {expr!r}: expected [L|R]<AU number>[A-E], e.g. 'L12B'")
+        terms.append((m["side"].upper() if m["side"] else None, int(m["number"]),
+                      m["level"].upper() if m["level"] else None))
+    return terms
