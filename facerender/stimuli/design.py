@@ -33,7 +33,8 @@
 A yaw turns the camera about the vertical axis through the face: positive yaws show
 the face's left side. The cells are the product of the factors, in the order above
 (expressions slowest, kinds fastest); a neutral expression takes no intensity or side,
-and cells that come out identical are kept once.
+and cells that come out identical are kept once. A cell's ``side`` is what its FACS
+string does (``R12`` stays ``R`` whatever the sides factor says; ``4+L12`` is ``mixed``).
 """
 
 from __future__ import annotations
@@ -132,6 +133,12 @@ def _apply(expr: str, letter: str, side: str) -> str:
         return "neutral"
     prefix = "" if side == "both" else side
     return "+".join(f"{s or prefix}{n}{lv or letter}" for s, n, lv in terms)
+
+
+def _side_of(facs: str) -> str:
+    """``L`` or ``R`` when every term is one-sided that way, ``both`` when none is, else ``mixed``."""
+    sides = {s or "both" for s, _, _ in split_facs(facs)}
+    return sides.pop() if len(sides) == 1 else "mixed"
 
 
 def _expressions(f: TomlFile, table: dict, line) -> list[tuple[str, str, str]]:
@@ -265,6 +272,7 @@ def read_design(path: str | Path) -> Design:
         if key in seen:
             continue
         seen.add(key)
+        side = _side_of(facs)
         parts = [label] if neutral else [label, letter, side]
         parts += [view.label, Path(scene).stem, ident.name] + (["clip"] if kind == "clip" else [])
         cells.append(Cell("_".join(_label(p) for p in parts), label, facs, "" if neutral else letter,
