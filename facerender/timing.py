@@ -45,7 +45,7 @@ from .errors import InputError
 from .motion import Script, cosine_length, script_from_keyframes
 
 __all__ = ["AUEvent", "EventTimeline", "Phases", "POSED", "BLINK", "BLINK_AU", "BLINK_SECONDS", "event_frames",
-           "timeline_frames", "event_keys", "zipper_tracks", "compile_timeline"]
+           "timeline_frames", "event_keys", "zipper_tracks", "compile_timeline", "pose_events"]
 
 
 @dataclass(frozen=True)
@@ -263,3 +263,31 @@ def compile_timeline(timeline: EventTimeline, rig) -> Script:
         else:
             keyframes += [(1, pose(k)) for k in range(a + 1, b + 1)]
     return script_from_keyframes(keyframes, timeline.source)
+
+
+def pose_events(pose, rig, start: float, phases: Phases = POSED) -> tuple:
+    """Events that take the face from rest to ``pose`` and back: every moved AU with the
+    same envelope (onset from ``start``), one event per AU (``both``) when its sides agree,
+    else one per side (``L``, ``R``).
+
+    Examples
+    --------
+    >>> from facerender.muscles import load_rig, parse_facs
+    >>> rig = load_rig()
+    >>> [(e.au, e.side) for e in pose_events(parse_facs("1+L12C", rig), rig, 0.25)]
+    [('AU1', 'both'), ('AU12', 'L')]
+    """
+    full = rig.check_pose(pose)
+    t1 = start + phases.onset
+    t2 = t1 + phases.apex
+    t3 = t2 + phases.offset
+    events = []
+    for au in rig.action_units:
+        z = [full[(au.name, s)] for s in au.sides]
+        if not any(v > 0 for v in z):
+            continue
+        if len(set(z)) == 1:
+            events.append(AUEvent(au.name, "both", z[0] / au.zipmax, start, t1, t2, t3))
+        else:
+            events += [AUEvent(au.name, "LR"[s], v / au.zipmax, start, t1, t2, t3) for s, v in enumerate(z) if v > 0]
+    return tuple(events)
