@@ -36,18 +36,19 @@ _NEUTRAL = ("neutral", "0")
 class Term:
     """One term of a FACS expression: ``"L12B"`` -> side ``"L"``, number 12, level ``"B"``.
 
-    ``side`` is ``"L"``, ``"R"`` or None (every zipper of the AU); ``level`` A-E.
+    ``side`` is ``"L"``, ``"R"`` or None (every zipper of the AU); ``level`` A-E, or None
+    when the term has no letter (which means E).
     """
 
     text: str
     side: str | None
     number: int
-    level: str
+    level: str | None
 
     @property
     def fraction(self) -> float:
-        """The intensity as a fraction of zipmax (:data:`INTENSITY`)."""
-        return INTENSITY[self.level]
+        """The intensity as a fraction of zipmax (:data:`INTENSITY`; no letter is E)."""
+        return INTENSITY[self.level or "E"]
 
 
 def parse_terms(expr: str) -> list[Term]:
@@ -57,7 +58,7 @@ def parse_terms(expr: str) -> list[Term]:
     use it).
 
     >>> [(t.side, t.number, t.level) for t in parse_terms("L12C+1")]
-    [('L', 12, 'C'), (None, 1, 'E')]
+    [('L', 12, 'C'), (None, 1, None)]
 
     Raises
     ------
@@ -80,7 +81,7 @@ def parse_terms(expr: str) -> list[Term]:
             raise InputError(f"{_short(term)} in FACS expression {_short(expr)}: expected [L|R]<AU number>[A-E], "
                              "e.g. 'L12B'")
         terms.append(Term(term, m["side"].upper() if m["side"] else None, int(m["number"]),
-                          (m["level"] or "E").upper()))
+                          m["level"].upper() if m["level"] else None))
     return terms
 
 
