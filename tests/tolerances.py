@@ -41,6 +41,14 @@ FLOAT32_ATOL = 1e-5
 # Minimum vertex count of the default tessellation (issue: >= 40,000).
 DEFAULT_MIN_VERTICES = 40_000
 
+# --- exchange (USD, glTF, AU tracks) ------------------------------------------------
+# Points read back from an exported file against the mesh of the same pose (the issue's).
+EXPORT_ROUNDTRIP_ATOL = 1e-5
+# UsdSkel's (or a glTF reader's) blend of the exported shapes against ours: float32 sums.
+BLEND_READBACK_ATOL = 1e-6
+# In-between weights: exact arithmetic on a handful of floats.
+LEVEL_MIX_ATOL = 1e-12
+
 # --- the facepath integrator (tests/test_render_integrator.py) ----------------------
 # Its image against path's at 512 spp each: the whole frame's mean, and the worst 8x8
 # block (relative): a light missed or counted twice moves a block by >= 5 %.
