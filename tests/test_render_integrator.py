@@ -17,29 +17,20 @@ RES = 32
 
 
 @pytest.fixture(scope="module")
-def studio():
+def studio(mitsuba_variant):
     """(mitsuba, a function kind, depth -> loaded studio scene with that integrator)."""
-    from facerender.render import LIBLLVM
-    from facerender.render.variant import select_variant
-
-    if LIBLLVM is None:
-        pytest.skip("no libLLVM >= 16: facepath runs in JIT variants only")
+    if not mitsuba_variant.startswith("llvm_"):
+        pytest.skip("facepath runs in JIT variants only (no libLLVM >= 16 here)")
     import mitsuba as mi
 
-    if not (mi.variant() or "").startswith("llvm_"):
-        select_variant("llvm_ad_rgb", quiet=True)
-    from facerender.render.integrator import register
-    from facerender.render.pipeline import FaceRenderer, RenderSettings
-    from facerender.render.scene import build_scene_dict
-    from facerender.skin.orifices import orifice_backings
+    from facerender.render.renderer import FaceRenderer
+    from facerender.render.settings import RenderSettings
 
-    register()
-    rig, skin = standin()
-    r = FaceRenderer(rig, RenderSettings(width=RES, height=RES, spp=4), skin=skin, quiet=True)
+    face = standin()
+    r = FaceRenderer(face, RenderSettings(width=RES, height=RES, spp=16))
 
     def scene(kind, depth=6):
-        d = build_scene_dict(r.spec, r.face.mesh, r.eyes, camera=r.camera, width=RES, height=RES, spp=16,
-                             max_depth=depth, backings=orifice_backings(rig.mask))
+        d, _ = r.scene_dict(face.shape(None))
         d["integrator"] = {"type": kind, "max_depth": depth}
         return mi.load_dict(d, parallel=False, optimize=False)
 

@@ -58,3 +58,17 @@ INTEGRATOR_BLOCK_RTOL = 0.03
 INTEGRATOR_NOISE_GAIN = 1.5
 # With one light facepath is path sample for sample: float32 rounding of another op order.
 INTEGRATOR_SAME_RTOL = 1e-5
+
+# --- adaptive tessellation (tests/test_skin_adaptive.py) ----------------------------
+# At the studio's 512x512 screen scale the adaptive mesh has at most this share of the
+# uniform mesh's triangles (measured 18 %).
+ADAPTIVE_MAX_SHARE = 0.25
+# The surface between adaptive vertices stays within this many times the chord tolerance
+# along the normal (the kappa R^2 / 2 bound; measured 0.67x at the default mask's worst).
+ADAPTIVE_CHORD_SLACK = 1.0
+# Coverage (alpha) of a pixel, adaptive against uniform at 64 spp: two samples' worth.
+ADAPTIVE_COVERAGE_ATOL = 2 / 64
+# Mean FLIP, adaptive against uniform, same seed (the two seeds' noise floor is ~0.025).
+ADAPTIVE_FLIP_MAX = 0.01
+# The fundamental-form curvature against II/I over 720 directions (finite differences).
+CURVATURE_RTOL = 1e-3

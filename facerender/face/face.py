@@ -140,6 +140,22 @@ class Face:
         """(2, 3) float64: what a camera frames at rest (:meth:`FaceShape.bounds`)."""
         return self.shape(None).bounds()
 
+    # -- a screen --------------------------------------------------------------------
+    def for_screen(self, pixels_per_unit: float) -> "Face":
+        """This face with its parts tessellated for a screen scale (pixels per mask unit at
+        the face, :func:`facerender.skin.adaptive.pixels_per_unit`): the skin adaptively,
+        many triangles where it curves and few where it is flat (the renderer's choice).
+        The same scale (to a hundredth) gives the same Face object back."""
+        key = round(float(pixels_per_unit), 2)
+        cache = self.__dict__.setdefault("_screens", {})
+        if key not in cache:
+            face = Face.__new__(Face)
+            face.rig, face.density = self.rig, self.density
+            face.parts = tuple(p.for_screen(key) for p in self.parts)
+            cache.clear()  # one at a time: a tessellation is megabytes
+            cache[key] = face
+        return cache[key]
+
     # -- another mask ----------------------------------------------------------------
     def with_mask(self, mask) -> "Face":
         """This face on another rest mask of the same grid and ties (the spline-molder's).

@@ -34,11 +34,6 @@ rr_depth       >= 1                   depth at which Russian roulette begins
 
 from __future__ import annotations
 
-# Module level, not inside _make_class: @dr.syntax recompiles ``sample`` against this
-# module's globals. Importing facerender.render first has set up libLLVM.
-import drjit as dr
-import mitsuba as mi
-
 __all__ = ["PLUGIN", "integrator_dict", "register"]
 
 PLUGIN = "facepath"
@@ -52,13 +47,20 @@ def integrator_dict(max_depth: int, rr_depth: int = 5, variant: str | None = Non
     >>> integrator_dict(6, variant="scalar_rgb")["type"]
     'path'
     """
-    variant = variant or mi.variant()
+    if variant is None:
+        import mitsuba as mi
+
+        variant = mi.variant()
     kind = PLUGIN if variant.startswith(("llvm_", "cuda_")) else "path"
     return {"type": kind, "max_depth": int(max_depth), "rr_depth": int(rr_depth), "hide_emitters": False}
 
 
 def register() -> None:
-    """Register ``facepath`` for the current variant (idempotent; JIT variants only)."""
+    """Register ``facepath`` for the current variant (idempotent; JIT variants only).
+
+    Called by :func:`facerender.render.setup`, after libLLVM is configured.
+    """
+    import mitsuba as mi
     variant = mi.variant()
     if variant in _registered or not variant.startswith(("llvm_", "cuda_")):
         return
@@ -75,6 +77,12 @@ def mis_weight(pdf_a, pdf_b):
 
 
 def _make_class():
+    # Module globals, not locals: @dr.syntax recompiles ``sample`` against this module's
+    # globals. Imported here (after setup configured libLLVM), never on import.
+    global dr, mi
+    import drjit as dr
+    import mitsuba as mi
+
     variant = mi.variant()
     if variant in _classes:
         return _classes[variant]

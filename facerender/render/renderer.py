@@ -23,7 +23,7 @@ from .scene import build_scene_dict, fit_camera, load_scene, sampler_dict
 from .settings import AOVS, RenderSettings
 from .setup import current_variant
 
-__all__ = ["FaceRenderer", "as_camera"]
+__all__ = ["FaceRenderer", "as_camera", "screen_scale"]
 
 
 class FaceRenderer:
@@ -52,12 +52,19 @@ class FaceRenderer:
                                f"call facerender.render.setup({settings.variant!r}) first")
         self._mi = mi
         self.settings = settings
-        self.face = face
         self.spec = load_scene(settings.scene)
         rest = face.shape(None)
         #: The scene's own framing of the rest face (``camera`` overrides it).
         self.default_camera = fit_camera(self.spec, rest.bounds(), settings.width / settings.height)
         self.camera = as_camera(camera) if camera is not None else self.default_camera
+        if settings.adaptive:
+            # The skin tessellated for what this camera and film see of it (the nearer of
+            # the scene's framing and the camera asked for): fewer triangles, a faster BVH.
+            ppu = max(screen_scale(c, rest.bounds(), settings.height) for c in (self.default_camera, self.camera))
+            face = face.for_screen(ppu)
+            rest = face.shape(None)
+        #: The face rendered (``face`` itself, or its tessellation for this screen).
+        self.face = face
         d, moving = self.scene_dict(rest)
         # Deterministic loading: on several threads (parallel) the emitters and shapes come
         # out in a varying order, and the merging of identical objects (optimize) varies
@@ -143,6 +150,15 @@ class FaceRenderer:
         attrs.update(variant=self.variant, spp=int(self.settings.spp), seed=int(self.settings.seed),
                      scene=self.spec.name, software=f"facerender {__version__} / Mitsuba {self._mi.__version__}")
         return attrs
+
+
+def screen_scale(camera: Camera, bounds, height: int) -> float:
+    """Pixels per mask unit at the centre of ``bounds`` ((2, 3)) seen by ``camera`` on a
+    film ``height`` pixels high (:func:`facerender.skin.adaptive.pixels_per_unit`)."""
+    from ..skin.adaptive import pixels_per_unit
+
+    centre = np.asarray(bounds, float).mean(axis=0)
+    return pixels_per_unit(height, camera.fov, float(np.linalg.norm(np.asarray(camera.origin) - centre)))
 
 
 def as_camera(camera) -> Camera:

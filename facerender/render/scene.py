@@ -173,13 +173,16 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
     """
     import mitsuba as mi
 
+    from .integrator import integrator_dict
     from .materials import diffuse_bsdf
 
     data = spec.data
     depth = int(max_depth or spec.render.get("max_depth", 6))
     d = {
         "type": "scene",
-        "integrator": {"type": "path", "max_depth": depth, "hide_emitters": False},
+        # facepath (JIT variants): every light at the first hit, 2.2x less noise than
+        # path at equal spp in the studio look (docs/rendering.md); path in scalar ones.
+        "integrator": integrator_dict(depth),
         "sensor": {
             "type": "perspective", "fov": float(camera.fov), "fov_axis": "y",
             "near_clip": 0.01, "far_clip": 100.0,

@@ -42,6 +42,10 @@ class RenderSettings:
         Path length; None takes the scene file's.
     density : int or None
         Tessellation density (vertices); None takes the skin's default.
+    adaptive : bool
+        Tessellate the skin for this camera and resolution (:mod:`facerender.skin.adaptive`:
+        about a sixth of the triangles at 512x512, the same silhouette and trims); False
+        renders the face's own (uniform) tessellation.
     """
 
     width: int = 512
@@ -55,6 +59,7 @@ class RenderSettings:
     aov_spp: int = 4
     max_depth: int | None = None
     density: int | None = None
+    adaptive: bool = True
 
     def __post_init__(self):
         if not (isinstance(self.width, int) and isinstance(self.height, int) and self.width > 0 and self.height > 0):

@@ -8,7 +8,7 @@ global state. It
    ``drjit`` is first imported (Dr.Jit 1.5 aborts the process with libLLVM 14/15);
 2. picks the variant (``llvm_ad_rgb``, else ``scalar_rgb``, or the one asked for) and
    sets it;
-3. registers the ``facephong`` BSDF for it (JIT variants);
+3. registers the ``facephong`` BSDF and the ``facepath`` integrator for it (JIT variants);
 4. says once, on stderr, which variant and why (unless ``quiet``), and that scalar
    variants render the skin with the roughplastic stand-in.
 
@@ -76,6 +76,7 @@ def setup(variant: str | None = None, quiet: bool = False) -> str:
     _configure_llvm()
     import mitsuba as mi
 
+    from .integrator import register as register_integrator
     from .phong import register
     from .variant import FALLBACK, PREFERRED, choose_variant, is_jit
 
@@ -94,4 +95,5 @@ def setup(variant: str | None = None, quiet: bool = False) -> str:
                 print(f"facerender: {chosen} is a scalar variant; the Python Phong BSDF would be ~90x slower, "
                       "so the skin renders with roughplastic (Beckmann alpha = sqrt(2/(n+2)))", file=sys.stderr)
     register()
+    register_integrator()
     return chosen

@@ -1,5 +1,5 @@
 """Which lattice points an adaptive tessellation keeps: many where the face curves, few where
-it is flat, all along the trims, the border and the creases.
+it is flat, all along the trims and the border.
 
 :func:`~facerender.skin.tessellate.tessellate` lays a uniform lattice of ``nu x nv``
 parameter points. With a screen scale (pixels per mask unit, from the camera) it keeps
@@ -10,17 +10,20 @@ always, and a point of a finer level ``k`` (its indices divisible by ``2^k``, no
 
 The spacing a point needs, in lattice steps, is the smallest of
 
-- the **chord** criterion: a surface of normal curvature kappa deviates from a chord of
-  length ``l`` by ``kappa l^2 / 8``; in pixels, ``kappa l^2 / 8 * pixels_per_unit`` must
-  stay under ``tolerance_px``. kappa is the larger principal curvature, from the first
-  and second fundamental forms of the rest surface (do Carmo 1976, section 3-3), so the
-  bound holds in every direction, silhouettes included;
+- the **chord** criterion: linear interpolation over a triangle of circumradius R
+  deviates from a surface of curvature at most kappa by at most ``kappa R^2 / 2``; for the
+  lattice's right triangles of legs ``l``, R = l / sqrt(2), so ``kappa l^2 / 4``, which in
+  pixels (``* pixels_per_unit``) must stay under ``tolerance_px``. kappa is the larger
+  principal curvature, from the first and second fundamental forms of the rest surface
+  (do Carmo 1976, section 3-3), so the bound holds in every direction, silhouettes
+  included;
 - the **normal** criterion: the normal turns by at most ``max_angle`` along an edge, so
   interpolated normals (the shading) stay close to the surface's;
-- **grading**: near a trimming curve, the patch border or a crease (a doubled knot, thesis
-  section 4.2) the spacing grows at most by ``GRADE`` steps a step away from it, down to
-  one step on it: the trim and border vertices are today's, so holes and outline are
-  unchanged, and the triangles that meet them stay well shaped.
+- **grading**: near a trimming curve or the patch border the spacing grows at most by
+  ``GRADE`` steps a step away from it, down to one step on it: the trim and border
+  vertices are the uniform tessellation's, so holes and outline are unchanged, and the
+  triangles that meet them stay well shaped. Creases (doubled knots, thesis section 4.2)
+  need no band of their own: the curvature on either side of one sets the spacing there.
 
 Every kept point is a lattice point, so the separable per-frame evaluation of
 :class:`~facerender.skin.tessellate.SkinMesh` stays as it is. The constrained Delaunay
@@ -46,18 +49,37 @@ from scipy.spatial import cKDTree
 from .bspline import basis_matrix
 from .patch import SplinePatch
 
-__all__ = ["LEVELS", "GRADE", "TOLERANCE_PX", "MAX_ANGLE", "principal_curvature", "required_spacing",
-           "adaptive_keep", "pixels_per_unit"]
+__all__ = ["LEVELS", "GRADE", "TOLERANCE_PX", "MAX_ANGLE", "LATTICE_PPU", "principal_curvature",
+           "required_spacing", "adaptive_keep", "pixels_per_unit", "lattice_density"]
 
 #: The coarsest grid keeps every 2^LEVELS-th lattice point in u and v.
 LEVELS = 4
-#: Spacing growth away from trims, border and creases (lattice steps per step).
+#: Spacing growth away from trims and the border (lattice steps per step).
 GRADE = 1.0
-CREASE_BAND = False
 #: Default chord deviation on screen, pixels.
 TOLERANCE_PX = 0.5
 #: Default largest normal turn along an edge, radians (about 17 degrees).
 MAX_ANGLE = 0.3
+
+
+#: The screen scale up to which the default lattice is fine enough: one lattice step is
+#: about 4 pixels there, and the sharpest curvature of the default mask (90 / unit) needs
+#: about one step at 0.5 px. Above it the lattice grows with the square of the scale.
+LATTICE_PPU = 500.0
+
+
+def lattice_density(density: int | None, pixels_per_unit: float) -> int:
+    """The lattice an adaptive tessellation thins: ``density`` (default the skin's), grown
+    as (pixels_per_unit / LATTICE_PPU)^2 above LATTICE_PPU, so film resolutions get finer
+    triangles where they need them.
+
+    >>> lattice_density(None, 200.0), lattice_density(None, 1000.0)
+    (45000, 180000)
+    """
+    from .tessellate import DEFAULT_DENSITY
+
+    base = DEFAULT_DENSITY if density is None else int(density)
+    return int(round(base * max(1.0, (float(pixels_per_unit) / LATTICE_PPU) ** 2)))
 
 
 def pixels_per_unit(height_px: int, fov_deg: float, distance: float) -> float:
@@ -96,15 +118,6 @@ def principal_curvature(patch: SplinePatch, lu: np.ndarray, lv: np.ndarray):
     return kappa, np.sqrt(E) / (len(lu) - 1), np.sqrt(G) / (len(lv) - 1)
 
 
-def _crease_steps(knots: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Lattice-step distance of each ``t`` to the nearest doubled interior knot (inf: none)."""
-    inner, count = np.unique(knots[4:-4], return_counts=True)
-    crease = inner[count >= 2]
-    if not len(crease):
-        return np.full(len(t), np.inf)
-    return np.abs(t[:, None] - crease[None, :]).min(axis=1) * (len(t) - 1)
-
-
 def required_spacing(patch: SplinePatch, lu, lv, pixels_per_unit: float, tolerance_px: float | None = None,
                      max_angle: float | None = None, trim_points=None) -> np.ndarray:
     """(nu, nv) float64: the spacing each lattice point needs, in lattice steps (>= 1).
@@ -117,15 +130,12 @@ def required_spacing(patch: SplinePatch, lu, lv, pixels_per_unit: float, toleran
     kappa, su, sv = principal_curvature(patch, lu, lv)
     step = np.maximum(su, sv)
     with np.errstate(divide="ignore"):
-        chord = np.sqrt(8.0 * tolerance_px / (pixels_per_unit * kappa)) / step
+        chord = np.sqrt(4.0 * tolerance_px / (pixels_per_unit * kappa)) / step
         angle = max_angle / (kappa * step)
     h = np.minimum(chord, angle)
     nu, nv = len(lu), len(lv)
     I, J = np.meshgrid(np.arange(nu), np.arange(nv), indexing="ij")
     near = np.minimum.reduce([I, nu - 1 - I, J, nv - 1 - J]).astype(float)  # to the border
-    if CREASE_BAND:
-        near = np.minimum(near, np.minimum(_crease_steps(patch.u_knots, lu)[:, None],
-                                           _crease_steps(patch.v_knots, lv)[None, :]))
     if trim_points is not None and len(trim_points):
         d, _ = cKDTree(trim_points).query(np.stack([I.ravel(), J.ravel()], 1))
         near = np.minimum(near, d.reshape(nu, nv))

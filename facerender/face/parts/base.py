@@ -65,3 +65,8 @@ class Part:
         """This part for another rest mask of the same topology (the spline-molder's);
         parts that hang on the mask's geometry recompute it, others return ``self``."""
         return self
+
+    def for_screen(self, pixels_per_unit: float) -> "Part":
+        """This part tessellated for a screen scale (pixels per mask unit); parts whose
+        geometry does not depend on it return ``self``."""
+        return self
