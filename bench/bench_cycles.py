@@ -47,11 +47,11 @@ RESULTS = ROOT / "bench" / "results"
 TARGET = 0.02
 OURS_SPP = (4, 9, 16, 36, 64, 144, 256)
 CYCLES_SPP = (4, 8, 16, 32, 64, 128)
-DENOISED_SPP = (1, 4, 16)
+DENOISED_SPP = (4, 16, 64)
 
 
 # -- the shared description -------------------------------------------------------------
-def describe(d: dict, face_arrays: dict, skin: dict, folder: Path) -> Path:
+def describe(d: dict, face_arrays: dict, skin: dict, folder: Path, iris=None) -> Path:
     """Write ``scene.json`` + ``face.npz`` for Blender from a ``build_scene_dict`` dict.
 
     Parameters
@@ -63,8 +63,10 @@ def describe(d: dict, face_arrays: dict, skin: dict, folder: Path) -> Path:
         ``positions (N, 3)``, ``normals (N, 3)`` float32, ``faces (F, 3)`` int32.
     skin : dict
         ``kd``, ``ks``, ``exponent`` of the face's Phong.
+    iris : 3 floats, optional
+        The scene's iris colour (default the materials' ``IRIS``).
     """
-    from facerender.render.materials import eye_texture, iris_degrees
+    from facerender.render.materials import IRIS, eye_texture, iris_degrees
     from facerender.render.phong import phong_to_beckmann
 
     folder.mkdir(parents=True, exist_ok=True)
@@ -98,7 +100,7 @@ def describe(d: dict, face_arrays: dict, skin: dict, folder: Path) -> Path:
             m = np.array(obj["to_world"].matrix)
             radius = float(np.linalg.norm(m[:3, 0]))
             desc["spheres"].append({"name": name, "matrix": m.tolist(), "ior": float(obj["bsdf"].get("int_ior", 1.5)),
-                                    "texture": eye_texture(iris_deg=iris_degrees(radius))[:, 0].tolist()})
+                                    "texture": eye_texture(iris or IRIS, iris_deg=iris_degrees(radius))[:, 0].tolist()})
     np.savez(folder / "face.npz", **{k: np.asarray(v) for k, v in face_arrays.items()})
     alpha = phong_to_beckmann(skin["exponent"])
     rgb = lambda v: [float(v)] * 3 if np.isscalar(v) else [float(x) for x in v]  # noqa: E731
@@ -143,35 +145,36 @@ def time_at(spps, times, spp):
 
 # -- ours -------------------------------------------------------------------------------
 class Ours:
-    def __init__(self, res):
-        from facerender.muscles import load_rig
-        from facerender.render.variant import select_variant
-        from facerender.skin.tessellate import tessellate
+    """Our renderer at ``res``: the default rig's neutral face, as ``facerender`` renders it."""
 
-        self.variant = select_variant()
-        self.rig = load_rig()
-        self.skin = tessellate(self.rig.mask)
+    def __init__(self, res):
+        from facerender.face import Face
+        from facerender.files.rig import load_rig
+        from facerender.render import setup
+
+        self.variant = setup(quiet=True)
+        self.face = Face(load_rig())
         self.res = res
-        self.pose = self.rig.rest_pose()
         self._cache = {}
 
     def renderer(self, spp, aovs=()):
-        from facerender.render.pipeline import FaceRenderer, RenderSettings
+        from facerender.render.renderer import FaceRenderer
+        from facerender.render.settings import RenderSettings
 
         key = (spp, aovs)
         if key not in self._cache:
             self._cache.clear()
             s = RenderSettings(width=self.res, height=self.res, spp=spp, scene="studio", rfilter="box", max_depth=6,
                                aovs=aovs, aov_spp=min(spp, 16))
-            self._cache[key] = FaceRenderer(self.rig, s, skin=self.skin, quiet=True)
+            self._cache[key] = FaceRenderer(self.face, s)
         return self._cache[key]
 
     def frame(self, spp, seed, denoise=False):
-        """(rgb (H, W, 3), wall s, cpu s) of one frame: update, render (+ AOVs + OIDN)."""
+        """(rgb (H, W, 3), wall s, cpu s) of one frame: shape, update, render (+ AOVs + OIDN)."""
         r = self.renderer(spp, ("albedo", "normal") if denoise else ())
         r.settings = dataclasses.replace(r.settings, seed=seed)
         w, c = time.perf_counter(), time.process_time()
-        r.update(*r.shape(self.pose))
+        r.update(r.face.shape(None))
         rgb = r.render_beauty()[..., :3]
         if denoise:
             import pyoidn
@@ -182,16 +185,16 @@ class Ours:
         return rgb.astype(np.float64), time.perf_counter() - w, time.process_time() - c
 
     def description(self, folder):
+        """The Blender description of the very dict this renderer loads."""
         from facerender.render.materials import SKIN
-        from facerender.render.scene import build_scene_dict
-        from facerender.skin.orifices import orifice_backings
 
         r = self.renderer(4)
-        d = build_scene_dict(r.spec, r.face.mesh, r.eyes, camera=r.camera, width=self.res, height=self.res, spp=4,
-                             rfilter="box", max_depth=6, backings=orifice_backings(self.rig.mask))
-        pos, nrm = r.shape(self.pose)
+        shape = r.face.shape(None)
+        d, _ = r.scene_dict(shape)
         skin = {**SKIN, **{k: v for k, v in r.spec.data.get("skin", {}).items() if k in SKIN}}
-        return describe(d, {"positions": pos, "normals": nrm, "faces": self.skin.faces}, skin, folder)
+        iris = r.spec.data.get("eyes", {}).get("iris")
+        s = shape["skin"]
+        return describe(d, {"positions": s.positions, "normals": s.normals, "faces": s.faces}, skin, folder, iris)
 
 
 def _ours_reference(ours, key, spp):
@@ -259,8 +262,6 @@ def _print_rows(name, rows):
 
 
 def main():
-    import facerender.render  # noqa: F401  (configure_llvm before drjit)
-
     res = int(os.environ.get("BENCH_CYCLES_RES", "256"))
     ref_spp = int(os.environ.get("BENCH_CYCLES_REF", "576"))
     cref_spp = int(os.environ.get("BENCH_CYCLES_CREF", "256"))
@@ -277,8 +278,9 @@ def main():
         tmp = Path(tmp)
         scene_json = ours.description(tmp)
         key = _key(scene_json.read_bytes(), (tmp / "face.npz").read_bytes(), res)
-        print(f"cycles vs ours: studio, neutral face, {res}x{res}, {ours.skin.n_vertices} vertices, "
-              f"{len(ours.skin.faces)} triangles, max depth 6, box filter, {os.cpu_count()} CPUs; "
+        skin = ours.renderer(4).face.skin
+        print(f"cycles vs ours: studio, neutral face, {res}x{res}, {skin.n_vertices} vertices, "
+              f"{len(skin.faces)} triangles (both engines), max depth 6, box filter, {os.cpu_count()} CPUs; "
               f"target rel RMSE {TARGET}", flush=True)
         results = {}
         ref = _ours_reference(ours, _key(key, ours.variant, "ours"), ref_spp)

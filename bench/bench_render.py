@@ -5,7 +5,9 @@ reports per frame:
 
 - how the wall time splits: shape (rig + skin evaluation), upload (mesh update in place),
   Mitsuba's render, waiting on the writer thread (EXR + PNG, overlapped with the next
-  render), previews (contact sheet + MP4, amortised). Target: our share <= 5 %.
+  render), previews (contact sheet + MP4, amortised). Target: our share <= 5 %. Twice:
+  the skin tessellated adaptively for the camera (what the renderer does) and the face's
+  uniform tessellation (``RenderSettings(adaptive=False)``), with their triangle counts.
 - the in-place update against reloading the scene every frame (``mi.load_dict`` again);
 - llvm_ad_rgb against scalar_rgb (one frame each; scalar uses the roughplastic stand-in).
 
@@ -34,12 +36,13 @@ def _rss_mb() -> float:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
-def _split(n_frames, face, poses):
+def _split(n_frames, face, poses, adaptive=True):
     from facerender.jobs import render_frames
 
     with tempfile.TemporaryDirectory() as d:
         t = time.perf_counter()
-        res = render_frames(face, poses[:n_frames], Path(d), settings=_settings(), progress=False, script="demo.scr")
+        res = render_frames(face, poses[:n_frames], Path(d), settings=_settings(adaptive=adaptive), progress=False,
+                            script="demo.scr")
         wall = time.perf_counter() - t
     tm = res.timings
     # Frame 0 compiles the kernels: leave it out of the per-frame numbers.
@@ -63,7 +66,7 @@ def _reload(n_frames, face, poses):
     r.render_pose(poses[0])  # compile
 
     def scene_for(mode, p):
-        shape = face.shape(p)
+        shape = r.face.shape(p)  # the renderer's face: its skin tessellated for this camera
         if mode == "inplace":
             r.update(shape)
             return r.scene
@@ -124,18 +127,23 @@ def main():
           f"{os.cpu_count()} CPUs, {n} frames")
 
     load = os.getloadavg()[0]
-    per = _split(n, face, poses)
-    ours = per["frame"] - per["render"] - per["aov"]
-    print(f"  wall per frame {per['frame']:.3f} s: Mitsuba render {per['render']:.3f} s "
-          f"({100 * per['render'] / per['frame']:.1f} %), ours {ours:.3f} s ({100 * ours / per['frame']:.1f} %)")
-    print(f"    shape {1e3 * per['shape']:.1f} ms, upload {1e3 * per['upload']:.1f} ms, "
-          f"wait on writer {1e3 * per['wait']:.1f} ms (writer thread: {1e3 * per['write']:.1f} ms EXR + PNG, "
-          f"overlapped), previews {1e3 * per['previews']:.1f} ms amortised; setup {per['setup']:.2f} s once")
-    ours_cpu = per["cpu_shape"] + per["cpu_upload"] + per["cpu_write"] + per["previews"]
-    mits_cpu = per["cpu_render"] - per["cpu_write"]  # the writer ran during the render
-    print(f"  CPU per frame: Mitsuba {mits_cpu:.3f} s, ours {ours_cpu:.3f} s "
-          f"({100 * ours_cpu / (ours_cpu + mits_cpu):.1f} %): shape {1e3 * per['cpu_shape']:.1f} ms, "
-          f"upload {1e3 * per['cpu_upload']:.1f} ms, EXR + PNG {1e3 * per['cpu_write']:.1f} ms")
+    from facerender.render.renderer import FaceRenderer
+
+    for adaptive in (True, False):
+        tris = len(FaceRenderer(face, _settings(adaptive=adaptive)).face.skin.faces)
+        per = _split(n, face, poses, adaptive)
+        ours = per["frame"] - per["render"] - per["aov"]
+        print(f"  {'adaptive' if adaptive else 'uniform'} skin, {tris} triangles: wall per frame {per['frame']:.3f} s: "
+              f"Mitsuba render {per['render']:.3f} s ({100 * per['render'] / per['frame']:.1f} %), "
+              f"ours {ours:.3f} s ({100 * ours / per['frame']:.1f} %)")
+        print(f"    shape {1e3 * per['shape']:.1f} ms, upload {1e3 * per['upload']:.1f} ms, "
+              f"wait on writer {1e3 * per['wait']:.1f} ms (writer thread: {1e3 * per['write']:.1f} ms EXR + PNG, "
+              f"overlapped), previews {1e3 * per['previews']:.1f} ms amortised; setup {per['setup']:.2f} s once")
+        ours_cpu = per["cpu_shape"] + per["cpu_upload"] + per["cpu_write"] + per["previews"]
+        mits_cpu = per["cpu_render"] - per["cpu_write"]  # the writer ran during the render
+        print(f"    CPU per frame: Mitsuba {mits_cpu:.3f} s, ours {ours_cpu:.3f} s "
+              f"({100 * ours_cpu / (ours_cpu + mits_cpu):.1f} %): shape {1e3 * per['cpu_shape']:.1f} ms, "
+              f"upload {1e3 * per['cpu_upload']:.1f} ms, EXR + PNG {1e3 * per['cpu_write']:.1f} ms")
 
     rl = _reload(n, face, poses)
     i, r = rl["inplace"], rl["reload"]
