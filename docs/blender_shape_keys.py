@@ -44,9 +44,9 @@ def import_and_render(gltf: Path, out: Path, size=(420, 520)) -> list:
     scene.collection.objects.link(cam)
     scene.camera = cam
     # Blender's importer turns glTF's y-up back to z-up: the face looks along -y again.
-    cam.location = (0.0, -1.35, -0.02)
+    cam.location = (0.0, -0.78, -0.03)
     cam.rotation_euler = (1.5708, 0.0, 0.0)
-    for name, loc, energy in (("key", (-0.6, -0.9, 0.5), 60.0), ("fill", (0.7, -0.8, 0.0), 20.0)):
+    for name, loc, energy in (("key", (-0.6, -0.9, 0.5), 25.0), ("fill", (0.7, -0.8, 0.0), 8.0)):
         light = bpy.data.objects.new(name, bpy.data.lights.new(name, "AREA"))
         light.data.energy, light.data.size = energy, 0.6
         light.location = loc
@@ -57,31 +57,31 @@ def import_and_render(gltf: Path, out: Path, size=(420, 520)) -> list:
     return keys
 
 
-def draw_panel(keys: list, height: int, width: int = 380, rows: int = 19) -> Image.Image:
-    """The Shape Keys panel's list, drawn from the imported keys (name, value)."""
+def draw_panel(keys: list, height: int, width: int = 460) -> Image.Image:
+    """The Shape Keys panel's list, drawn from the imported keys (name, value), in two
+    columns so that every key shows."""
     img = Image.new("RGB", (width, height), BG)
     d = ImageDraw.Draw(img)
-    f, fb = ImageFont.truetype(FONT, 13), ImageFont.truetype(FONT.replace("Sans.", "Sans-Bold."), 13)
+    f, fb = ImageFont.truetype(FONT, 12), ImageFont.truetype(FONT.replace("Sans.", "Sans-Bold."), 13)
     d.rectangle([6, 6, width - 6, height - 6], fill=PANEL)
-    d.text((16, 14), "v  Shape Keys", font=fb, fill=TEXT)
-    top, h = 40, 22
-    active = next((i for i, (_, v) in enumerate(keys) if v > 0), 0)
-    shown = keys[:rows]
-    for i, (name, value) in enumerate(shown):
-        y = top + i * h
-        d.rectangle([14, y, width - 40, y + h - 1], fill=SEL if i == active else (ROW if i % 2 else ROW_ALT))
-        d.text((24, y + 3), name, font=f, fill=TEXT)
-        if i:
-            d.text((width - 110, y + 3), f"{value:.3f}", font=f, fill=TEXT)
-    y = top + len(shown) * h + 6
-    if len(keys) > rows:
-        d.text((24, y), f"... {len(keys) - rows} more keys", font=f, fill=DIM)
-    for j, sym in enumerate("+-v^"):
-        d.text((width - 30, top + 4 + j * 24), sym, font=fb, fill=DIM)
-    note = ["Drawn from bpy.data after Blender 4.5's", "glTF importer read the export: every key",
-            "name and value is Blender's (not a", "screenshot: bpy has no window)."]
+    d.text((16, 13), "v  Shape Keys   (object 'skin')", font=fb, fill=TEXT)
+    top, foot = 38, 84
+    per_column = (len(keys) + 1) // 2
+    h = min(20, (height - top - foot) // per_column)
+    col_w = (width - 36) // 2
+    for i, (name, value) in enumerate(keys):
+        col, row = divmod(i, per_column)
+        x, y = 14 + col * (col_w + 8), top + row * h
+        fill = SEL if value > 0 else (ROW if row % 2 else ROW_ALT)
+        d.rectangle([x, y, x + col_w, y + h - 1], fill=fill)
+        d.text((x + 8, y + (h - 13) // 2), name, font=f, fill=TEXT)
+        if name != "Basis":
+            d.text((x + col_w - 48, y + (h - 13) // 2), f"{value:.3f}", font=f, fill=TEXT)
+    note = ["Drawn from bpy.data after Blender 4.5's glTF importer",
+            "read the export: every key name and value is Blender's.",
+            "Not a screenshot: Blender as a module has no window."]
     for j, line in enumerate(note):
-        d.text((16, height - 20 - 17 * (len(note) - j)), line, font=f, fill=DIM)
+        d.text((16, height - 16 - 16 * (len(note) - j)), line, font=f, fill=DIM)
     return img
 
 
