@@ -13,7 +13,7 @@ from facerender.errors import InputError
 from facerender.files.scr import read_script, write_script
 from facerender.files.timeline import read_timeline
 from facerender.motion import frame_lengths
-from facerender.muscles.model import Rig, Symmetry
+from facerender.muscles import Rig, Symmetry
 from facerender.timing import (BLINK, POSED, AUEvent, EventTimeline, compile_timeline, event_frames,
                                timeline_frames, zipper_tracks)
 from muscle_fixtures import flat_patch, simple_au, thesis_rig_on_flat
@@ -201,6 +201,8 @@ class TestBadInput:
 
 @pytest.mark.slow
 def test_cli_compiles_to_a_script_that_validates(tmp_path):
+    from facerender.files.rig import load_rig
+
     p = write(tmp_path, """
         fps = 24
         [[event]]
@@ -211,7 +213,7 @@ def test_cli_compiles_to_a_script_that_validates(tmp_path):
     run = subprocess.run([sys.executable, "-m", "facerender", "timeline", str(p), "--out", str(out)],
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
-    assert read_script(out).num_frames == timeline_frames(read_timeline(p))
+    assert read_script(out, load_rig()).num_frames == timeline_frames(read_timeline(p))
     bad = write(tmp_path, "fps = 24\n[[event]]\nau = 45\nstart = 0\n", "bad.toml")
     run = subprocess.run([sys.executable, "-m", "facerender", "timeline", str(bad), "--out", str(out)],
                          capture_output=True, text=True)

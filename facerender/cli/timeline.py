@@ -26,7 +26,7 @@ def compile_file(path: Path, rig):
 
 def run(args) -> int:
     from ..files.scr import write_script
-    from ..muscles import load_rig
+    from ..files.rig import load_rig
 
     if args.out.suffix.lower() != ".scr":
         raise InputError(f"--out: expected a .scr file name, got {args.out.name!r}")

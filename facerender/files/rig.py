@@ -1,10 +1,18 @@
-"""Loading a rig: the name file, its mask and its Action Units."""
+"""Loading a rig from its files: the name file, its mask and its Action Units.
+
+Files read and write the model's types; this is the one place a whole rig is read, so
+the model itself never imports ``facerender.files``.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from .model import Rig
+from ..errors import InputError
+from ..muscles.rig import Rig
+from .au import read_au
+from .names import read_names
+from .spl import read_spl
 
 __all__ = ["load_rig"]
 
@@ -16,18 +24,13 @@ def load_rig(namefile: str | Path | None = None) -> Rig:
     ----------
     namefile : str or Path, optional
         A ``.file``; by default :func:`facerender.paths.default_rig` (the default mask and
-        the thesis' AU1, AU2, AU4, AU12). Every command uses this unless given ``--rig``.
+        every bundled AU). Every command uses this unless given ``--rig``.
 
     Raises
     ------
     InputError
         ``FILE:LINE: ...`` from whichever file is bad; nothing is half-loaded.
     """
-    # Imported here: facerender.files imports this package's model.
-    from ..files.au import read_au
-    from ..files.names import read_names
-    from ..files.spl import read_spl
-    from ..errors import InputError
     from ..paths import default_rig
 
     path = Path(namefile) if namefile is not None else default_rig()
