@@ -72,20 +72,22 @@ class TestExportUsd:
         from pxr import UsdSkel
 
         labels = [rig.zipper(k).label for k in rig.zipper_keys()]
-        mesh = usd_stage(demo_usd).GetPrimAtPath("/Face/skin")
+        stage = usd_stage(demo_usd)  # the stage must outlive its prims
+        mesh = stage.GetPrimAtPath("/Face/skin")
         assert list(UsdSkel.BindingAPI(mesh).GetBlendShapesAttr().Get()) == labels
 
-    def test_every_part_is_a_mesh(self, demo_usd):
+    def test_every_part_is_a_mesh(self, demo_usd, rig):
         from facerender.face import Face
 
         stage = usd_stage(demo_usd)
-        for part in Face(__import__("facerender.files.rig", fromlist=["x"]).load_rig(), DENSITY).parts:
+        for part in Face(rig, DENSITY).parts:
             assert stage.GetPrimAtPath(f"/Face/{part.name}").GetTypeName() == "Mesh"
 
     def test_one_sample_per_frame(self, demo_usd, rig):
         from pxr import UsdGeom
 
-        points = UsdGeom.Mesh(usd_stage(demo_usd).GetPrimAtPath("/Face/skin")).GetPointsAttr()
+        stage = usd_stage(demo_usd)
+        points = UsdGeom.Mesh(stage.GetPrimAtPath("/Face/skin")).GetPointsAttr()
         assert points.GetTimeSamples() == list(range(demo_frames(rig)))
 
     @pytest.mark.parametrize("expr", ["1+2+12", "L12C+4B"])

@@ -17,7 +17,8 @@ from ..errors import InputError
 __all__ = ["main", "COMMANDS"]
 
 # Order is the order of `facerender --help`.
-COMMANDS = ("render", "pose", "timeline", "stimuli", "edit", "compare", "regress", "validate", "mask", "info")
+COMMANDS = ("render", "pose", "export", "import-au", "timeline", "stimuli", "edit", "compare", "regress", "validate",
+            "mask", "info")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -28,10 +29,11 @@ class _Parser(argparse.ArgumentParser):
 
 def _modules():
     for name in COMMANDS:
+        module = f"{__name__}.{name.replace('-', '_')}"  # import-au lives in import_au.py
         try:
-            yield name, importlib.import_module(f"{__name__}.{name}")
+            yield name, importlib.import_module(module)
         except ModuleNotFoundError as exc:
-            if exc.name != f"{__name__}.{name}":
+            if exc.name != module:
                 raise
 
 

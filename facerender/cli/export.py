@@ -69,10 +69,11 @@ def run(args) -> int:
     from .import_au import script_from_args
     from .options import load_face
 
+    from ..skin.tessellate import check_density
+
     fmt = _format(args)
-    if args.density is not None and args.density < 64:
-        raise InputError(f"--density must be at least 64, got {args.density}")
-    face = load_face(args.rig, args.density)
+    density = None if args.density is None else check_density(args.density, "--density")
+    face = load_face(args.rig, density)
     poses, still, comment = None, None, "facerender export, neutral"
     if args.script is not None:
         from ..motion import Timeline

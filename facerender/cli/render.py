@@ -11,7 +11,10 @@ HELP = "render a .scr script to EXR frames (or OBJ/PLY meshes) with previews"
 
 
 def add_arguments(p):
-    p.add_argument("script", type=Path, metavar="SCRIPT", help="the .scr script")
+    from .import_au import add_track_arguments
+
+    p.add_argument("script", type=Path, metavar="SCRIPT",
+                   help="the .scr script, or an OpenFace 2.x / py-feat AU track (.csv)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder (created)")
     p.add_argument("--format", choices=("exr", "obj", "ply"), default="exr",
                    help="exr frames (default), or one obj/ply mesh a frame")
@@ -30,6 +33,7 @@ def add_arguments(p):
     p.add_argument("--variant", metavar="NAME", help="Mitsuba variant (default llvm_ad_rgb, else scalar_rgb)")
     p.add_argument("--no-preview", action="store_true", help="no PNGs, contact sheet or MP4")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_track_arguments(p)
 
 
 def settings_from_args(args):
@@ -61,9 +65,9 @@ def settings_from_args(args):
 
 
 def run(args) -> int:
-    from ..files.scr import read_script
     from ..jobs.render import render_frames
     from ..motion import Timeline
+    from .import_au import script_from_args
     from .options import load_face, parse_frames
 
     if not args.script.is_file():
@@ -76,7 +80,7 @@ def run(args) -> int:
 
         setup(settings.variant)  # an unusable --variant fails before the rig is read
     face = load_face(args.rig, settings.density)
-    timeline = Timeline(read_script(args.script, face.rig), face.rig)
+    timeline = Timeline(script_from_args(args.script, face.rig, args), face.rig)
     frames = parse_frames(args.frames, len(timeline))
     result = render_frames(face, timeline, args.out, settings=settings, frames=frames, fmt=args.format,
                            resume=args.resume, previews=not args.no_preview, progress=not args.quiet,

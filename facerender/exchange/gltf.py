@@ -25,12 +25,12 @@ image's top row, as the patch's.
 from __future__ import annotations
 
 import base64
-import os
 import warnings
 from pathlib import Path
 
 import numpy as np
 
+from ..atomic import write_bytes, write_text
 from ..errors import InputError
 from .asset import METERS_PER_UNIT, Asset
 from .blendshapes import level_mix
@@ -253,15 +253,7 @@ def write_gltf(path, asset: Asset) -> Path:
     for acc in gltf.accessors:  # pygltflib defaults byteOffset to 0; a sparse accessor has none
         if acc.bufferView is None:
             acc.byteOffset = None
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        if suffix == ".glb":
-            gltf.set_binary_blob(blob)
-            tmp.write_bytes(b"".join(gltf.save_to_bytes()))
-        else:
-            tmp.write_text(gltf.to_json(), encoding="utf-8")
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    if suffix == ".glb":
+        gltf.set_binary_blob(blob)
+        return write_bytes(path, b"".join(gltf.save_to_bytes()))
+    return write_text(path, gltf.to_json())

@@ -1,4 +1,5 @@
-"""Texture images as PNG: bytes for a glTF buffer, files beside (or inside) a USD stage."""
+"""Texture images as PNG: bytes for a glTF buffer, files beside (or inside) a USD stage
+(written atomically by :func:`facerender.color.save_image`)."""
 
 from __future__ import annotations
 
@@ -24,8 +25,7 @@ def png_bytes(image: np.ndarray) -> bytes:
 
 
 def write_png(path: Path, image: np.ndarray) -> Path:
-    """Write ``image`` as a PNG file (its folder made first)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_bytes(png_bytes(image))
-    return path
+    """Write an (H, W, 3) uint8 image as a PNG file."""
+    from ..color import save_image
+
+    return save_image(Path(path), np.ascontiguousarray(image, dtype=np.uint8))

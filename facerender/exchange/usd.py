@@ -208,6 +208,9 @@ def write_usd(path, asset: Asset) -> Path:
     """Write ``asset`` as .usda, .usdc or .usdz (by the suffix); atomically.
 
     Textures go beside a .usda / .usdc file in ``<stem>_textures/`` and inside a .usdz.
+    usd-core picks a layer's format by its suffix, so the layer is written under its own
+    name in a hidden temporary folder beside the target and renamed over it (the rename
+    is the atomic step, as in :mod:`facerender.atomic`).
 
     Returns
     -------

@@ -97,7 +97,8 @@ class SphereShape:
         m = segments + 1
         i, j = np.meshgrid(np.arange(rings), np.arange(segments), indexing="ij")
         a = (i * m + j).ravel()
-        faces = np.concatenate([np.stack([a, a + 1, a + m], 1), np.stack([a + 1, a + m + 1, a + m], 1)])
+        # counter-clockwise seen from outside: (theta, phi) -> (theta + d, phi) -> (theta, phi + d)
+        faces = np.concatenate([np.stack([a, a + m, a + 1], 1), np.stack([a + 1, a + m, a + m + 1], 1)])
         return MeshShape(positions, normals, uv, faces.astype(np.int32))
 
 
