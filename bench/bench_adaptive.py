@@ -25,8 +25,6 @@ SIZES = ((512, 512), (2048, 1080))
 
 
 def main():
-    import mitsuba as mi
-
     from facerender.face import Face
     from facerender.files.rig import load_rig
     from facerender.lookdev.metrics import flip_map
@@ -35,7 +33,9 @@ def main():
     from facerender.render.settings import RenderSettings
 
     spp = int(os.environ.get("BENCH_ADAPTIVE_SPP", "32"))
-    variant = setup(quiet=True)
+    variant = setup(quiet=True)  # before mitsuba is imported: it picks the libLLVM
+    import mitsuba as mi
+
     face = Face(load_rig())
     print(f"adaptive: studio, neutral, {spp} spp, {variant}")
     for w, h in SIZES:

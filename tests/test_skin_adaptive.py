@@ -142,5 +142,6 @@ class TestRendered:
             cover["integrator"] = {"type": "path", "max_depth": 1}
             out[adapt, "alpha"] = np.array(mi.render(mi.load_dict(cover), spp=64, seed=0))[..., 3]
         assert out[True, "tris"] < ADAPTIVE_MAX_SHARE * out[False, "tris"]
+        assert out[False, "alpha"].mean() > 0.2  # the skin covers a third of the frame
         assert np.abs(out[True, "alpha"] - out[False, "alpha"]).max() <= ADAPTIVE_COVERAGE_ATOL
         assert float(flip_map(out[False], out[True]).mean()) < ADAPTIVE_FLIP_MAX

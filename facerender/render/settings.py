@@ -77,9 +77,10 @@ class RenderSettings:
             raise InputError(f"unknown AOV {bad[0]!r}; choose from {', '.join(AOVS)}")
 
 
-#: ``--preset``: preview (make demo: ~96 frames in a few minutes on two cores) and final.
+#: ``--preset``: preview (make demo: ~96 frames in a few minutes on two cores; 9 spp with
+#: facepath is less noisy than 16 with path was, docs/rendering.md) and final.
 PRESETS = {
-    "preview": dict(width=320, height=320, spp=16, rfilter="box", max_depth=4, density=16_000),
+    "preview": dict(width=320, height=320, spp=9, rfilter="box", max_depth=4, density=16_000),
     "final": dict(width=1024, height=1024, spp=256, rfilter="gaussian", aovs=("depth", "normal", "albedo"),
                   aov_spp=16),
 }

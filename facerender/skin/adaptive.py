@@ -101,10 +101,13 @@ def principal_curvature(patch: SplinePatch, lu: np.ndarray, lv: np.ndarray):
         World length of one lattice step along u and along v (mask units).
     """
     P = np.asarray(patch.control_points, float)
-    B = {d: (basis_matrix(patch.u_knots, lu, d), basis_matrix(patch.v_knots, lv, d)) for d in (0, 1, 2)}
+    R, C, _ = P.shape
+    Bu = [basis_matrix(patch.u_knots, lu, d) for d in (0, 1, 2)]
+    Bv = [basis_matrix(patch.v_knots, lv, d) for d in (0, 1, 2)]
+    rows = [(b @ P.reshape(R, C * 3)).reshape(len(lv), C, 3) for b in Bv]  # (nv, C, 3) each
 
-    def surf(du, dv):  # (nu, nv, 3): the (du, dv) partial derivative on the lattice
-        return np.einsum("ic,jr,rcx->ijx", B[du][0], B[dv][1], P)
+    def surf(du, dv):  # (nu, nv, 3): the (du, dv) partial derivative on the lattice (two BLAS products)
+        return np.tensordot(Bu[du], rows[dv], axes=([1], [1]))
 
     Su, Sv = surf(1, 0), surf(0, 1)
     n = np.cross(Sv, Su)
