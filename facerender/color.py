@@ -87,5 +87,9 @@ def save_image(path: str | Path, image, **options) -> Path:
 
 
 def write_png(path: str | Path, rgba: np.ndarray) -> Path:
-    """Write the sRGB preview of a scene-linear frame (fast PNG compression)."""
+    """Write the sRGB preview of a scene-linear frame (fast PNG compression); its pixels
+    must be finite (:func:`facerender.limits.check_finite`)."""
+    from .limits import check_finite
+
+    check_finite(np.asarray(rgba)[..., :3], f"{path}: pixels (not written)")
     return save_image(path, to_srgb8(rgba), compress_level=1)  # level 1: 4x faster than 6

@@ -7,7 +7,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["InputError"]
+__all__ = ["InputError", "shorten", "SHOWN_CHARS"]
+
+#: A value quoted in a message is cut to this many characters (a 20 MB token is one short line).
+SHOWN_CHARS = 40
 
 
 class InputError(Exception):
@@ -35,3 +38,21 @@ class InputError(Exception):
             return self.message
         where = f"{self.path}:{self.line}" if self.line is not None else f"{self.path}"
         return f"{where}: {self.message}"
+
+
+def shorten(text, limit: int = SHOWN_CHARS) -> str:
+    """``repr(text)``, cut to ``limit`` characters with the full length said.
+
+    Every message that quotes what a file or an option gave goes through this, so a
+    huge bad token still makes one short line.
+
+    >>> shorten("x")
+    "'x'"
+    >>> shorten("9" * 1000, 8)
+    "'99999999...' (1000 characters)"
+    """
+    text = str(text)
+    if len(text) <= limit:
+        return repr(text)
+    quoted = repr(text[:limit])
+    return f"{quoted[:-1]}...{quoted[-1]} ({len(text)} characters)"

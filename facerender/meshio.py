@@ -9,8 +9,9 @@ import numpy as np
 
 from .atomic import atomic_path, write_text
 from .errors import InputError
+from .limits import MAX_GEOMETRY, check_finite
 
-__all__ = ["MESH_FORMATS", "write_mesh", "write_obj", "write_ply", "write_control_points"]
+__all__ = ["MESH_FORMATS", "check_mesh", "write_mesh", "write_obj", "write_ply", "write_control_points"]
 
 MESH_FORMATS = (".obj", ".ply")
 
@@ -61,9 +62,19 @@ def write_ply(path, positions, normals, uv, faces) -> Path:
     return _atomic(Path(path), write)
 
 
+def check_mesh(path, positions, normals, uv=None) -> None:
+    """InputError unless every vertex, normal and uv is finite and every vertex within
+    :data:`~facerender.limits.MAX_GEOMETRY` (the writers' last check: nothing else is written)."""
+    check_finite(positions, f"{path}: vertex positions (not written)", bound=MAX_GEOMETRY)
+    check_finite(normals, f"{path}: vertex normals (not written)")
+    if uv is not None:
+        check_finite(uv, f"{path}: texture coordinates (not written)")
+
+
 def write_mesh(path, positions, normals, uv, faces) -> Path:
-    """Write an OBJ or PLY by the path's suffix."""
+    """Write an OBJ or PLY by the path's suffix, after :func:`check_mesh`."""
     path = Path(path)
+    check_mesh(path, positions, normals, uv)
     suffix = path.suffix.lower()
     if suffix == ".obj":
         return write_obj(path, positions, normals, uv, faces)
@@ -74,6 +85,7 @@ def write_mesh(path, positions, normals, uv, faces) -> Path:
 
 def write_control_points(path, control_points: np.ndarray) -> Path:
     """JSON ``{"rows": R, "cols": C, "points": [[x, y, z], ...]}`` in row-major order."""
+    check_finite(control_points, f"{path}: control points (not written)", bound=MAX_GEOMETRY)
     R, C = control_points.shape[:2]
     doc = {"rows": int(R), "cols": int(C), "points": np.asarray(control_points).reshape(-1, 3).tolist()}
     return write_text(path, json.dumps(doc) + "\n")

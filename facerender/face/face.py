@@ -21,8 +21,12 @@ from typing import Mapping
 
 import numpy as np
 
+from ..errors import InputError
+from ..files.tokens import number_text
+from ..limits import MAX_GEOMETRY, check_finite
 from ..muscles.facs import parse_facs
-from .geometry import bounds_of
+from ..muscles.model import key_text
+from .geometry import bounds_of, check_part
 from .parts import Frame, Part, SkinPart, cavity_parts
 from .parts.eyes import EyePart
 
@@ -127,14 +131,35 @@ class Face:
 
         A mapping is taken as it is (lengths clamped to [0, zipmax], unknown keys an
         InputError): check user input with :meth:`pose` first.
+
+        Raises
+        ------
+        InputError
+            At the rig's name file, when a part's geometry would not be finite or would
+            leave :data:`~facerender.limits.MAX_GEOMETRY` (the readers' bounds make that
+            rare; this is the check that no such face leaves the program).
         """
         if pose is None or isinstance(pose, str):
             pose = self.pose(pose)
-        frame = Frame(dict(pose), self.rig.control_points(pose), {})
-        for part in self.parts:
-            frame.shapes[part.name] = part.shape(frame)
+        with np.errstate(all="ignore"):  # overflow is caught below, by what it gives
+            frame = Frame(dict(pose), self.rig.control_points(pose), {})
+            self._check(pose, check_finite, frame.control_points, "the control points", bound=MAX_GEOMETRY)
+            for part in self.parts:
+                frame.shapes[part.name] = part.shape(frame)
+                self._check(pose, check_part, frame.shapes[part.name], f"part {part.name!r}")
         return FaceShape(frame.pose, frame.control_points, frame.shapes,
                          tuple(p.name for p in self.parts if p.frames_camera))
+
+    def _check(self, pose: Mapping, check, value, what: str, **kw) -> None:
+        """Run an output check; on failure say what made the bad shape (the mask, the
+        zippers the pose pulls) at the rig's name file."""
+        try:
+            check(value, what, **kw)
+        except InputError as exc:
+            moving = [f"{key_text(k)} {number_text(v)}" for k, v in pose.items() if v]
+            more = f" (and {len(moving) - 4} more)" if len(moving) > 4 else ""
+            by = f"the mask with {', '.join(moving[:4])}{more}" if moving else "the mask at rest"
+            raise InputError(f"{by} gives {exc.message}", getattr(self.rig, "source", None)) from None
 
     def rest_bounds(self) -> np.ndarray:
         """(2, 3) float64: what a camera frames at rest (:meth:`FaceShape.bounds`)."""
@@ -150,8 +175,6 @@ class Face:
         from ..skin.orifices import seat_eyes
 
         if tuple(mask.shape) != tuple(self.mask.shape):
-            from ..errors import InputError
-
             raise InputError(f"the mask's grid is {mask.shape}, the rig's is {self.mask.shape}")
         if mask.eyes:
             mask = replace(mask, eyes=seat_eyes(mask))

@@ -23,7 +23,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["MeshShape", "SphereShape", "CardShape", "bounds_of"]
+from ..limits import MAX_GEOMETRY, check_finite
+
+__all__ = ["MeshShape", "SphereShape", "CardShape", "bounds_of", "check_part"]
+
+#: The geometry a shape may carry, and whether it is bounded by MAX_GEOMETRY (positions,
+#: sizes) or only finite (directions). A new kind's fields go here.
+GEOMETRY_FIELDS = {"positions": True, "center": True, "radius": True, "half_size": True, "points": True,
+                   "normals": False, "forward": False, "up": False}
 
 
 @dataclass(frozen=True, eq=False)
@@ -138,3 +145,20 @@ def bounds_of(shapes) -> np.ndarray:
     """(2, 3) float64: the box around every shape's :meth:`bounds`."""
     boxes = [s.bounds() for s in shapes]
     return np.stack([np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)])
+
+
+def check_part(shape, what: str, path=None, line=None) -> None:
+    """InputError unless every coordinate of ``shape`` is finite and within
+    :data:`~facerender.limits.MAX_GEOMETRY` (directions: finite); ``what`` names the
+    part and the pose, ``path`` the input that made it.
+
+    >>> check_part(SphereShape(np.zeros(3), 0.1), "eye_l")
+    >>> check_part(SphereShape(np.array([0.0, np.inf, 0.0]), 0.1), "eye_l")
+    Traceback (most recent call last):
+    ...
+    facerender.errors.InputError: eye_l: center: 1 of 3 values are infinite (the first at index 1)
+    """
+    for name, bounded in GEOMETRY_FIELDS.items():
+        value = getattr(shape, name, None)
+        if value is not None:
+            check_finite(value, f"{what}: {name}", path, line, bound=MAX_GEOMETRY if bounded else None)

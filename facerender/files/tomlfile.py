@@ -14,9 +14,17 @@ import re
 import tomllib
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import InputError, shorten
+from ..limits import MAX_COORDINATE, MIN_DIRECTION
+from .tokens import number_text, read_input, split_lines
 
 __all__ = ["TomlFile"]
+
+
+def _shown(value) -> str:
+    """A TOML value for a message: its repr, shortened."""
+    text = repr(value)
+    return text if len(text) <= 60 else shorten(text)
 
 
 class TomlFile:
@@ -36,18 +44,16 @@ class TomlFile:
 
     def __init__(self, path: str | Path, what: str):
         self.path = Path(path)
-        try:
-            self.text = self.path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise InputError(f"{what} not found", self.path) from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise InputError(f"cannot read the {what}: {exc}", self.path) from None
+        self.text = read_input(self.path, what)
         try:
             self.data = tomllib.loads(self.text)
         except tomllib.TOMLDecodeError as exc:
             m = re.search(r"line (\d+)", str(exc))
-            raise InputError(f"not valid TOML: {exc}", self.path, int(m.group(1)) if m else None) from None
-        self._lines = self.text.splitlines()
+            raise InputError(f"not valid TOML: {shorten(str(exc), 200)}", self.path,
+                             int(m.group(1)) if m else 1) from None
+        except RecursionError:  # arrays nested thousands deep
+            raise InputError("not valid TOML: nested too deeply", self.path, 1) from None
+        self._lines = split_lines(self.text)
 
     def error(self, message: str, line: int | None = None) -> InputError:
         return InputError(message, self.path, line)
@@ -88,11 +94,44 @@ class TomlFile:
         v = table[key]
         kline = self.key_line(key, line)
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise self.error(f"{key}: expected a finite number, got {v!r}", kline)
+            raise self.error(f"{key}: expected a finite number, got {_shown(v)}", kline)
         if v < lo or v > hi or (open_lo and v == lo):
             left = "(" if open_lo else "["
-            raise self.error(f"{key}: expected a number in {left}{lo:g}, {hi:g}], got {v!r}", kline)
+            raise self.error(f"{key}: expected a number in {left}{number_text(lo)}, {number_text(hi)}], "
+                             f"got {self.given(key, kline, v)}", kline)
         return float(v)
+
+    def vector(self, table: dict, key: str, line: int | None, n: int = 3, bound: float = MAX_COORDINATE,
+               lo: float | None = None, direction: bool = False, default=None) -> tuple | None:
+        """A list of ``n`` finite numbers, each in [-bound, bound] (or [lo, bound]); with
+        ``direction``, at least :data:`~facerender.limits.MIN_DIRECTION` long.
+        A missing key gives ``default`` (an error when that is None and ``n`` is required)."""
+        if key not in table:
+            if default is None:
+                raise self.error(f"missing {key} (a list of {n} numbers)", line)
+            return default
+        v = table[key]
+        kline = self.key_line(key, line)
+        low = -bound if lo is None else lo
+        if not (isinstance(v, list) and len(v) == n and all(
+                not isinstance(x, bool) and isinstance(x, (int, float)) and math.isfinite(x) for x in v)):
+            raise self.error(f"{key}: expected a list of {n} finite numbers, got {_shown(v)}", kline)
+        if any(x < low or x > bound for x in v):
+            raise self.error(f"{key}: expected {n} numbers in [{number_text(low)}, {number_text(bound)}], "
+                             f"got {self.given(key, kline, v)}", kline)
+        if direction and math.sqrt(sum(float(x) ** 2 for x in v)) < MIN_DIRECTION:
+            raise self.error(f"{key}: expected a direction (at least {MIN_DIRECTION:g} long), got "
+                             f"{self.given(key, kline, v)}", kline)
+        return tuple(float(x) for x in v)
+
+    def given(self, key: str, line: int | None, value) -> str:
+        """The value of ``key`` as the file writes it on ``line`` (``1e39``, not ``1e+39``),
+        else as Python prints it; shortened."""
+        if line is not None and 0 < line <= len(self._lines):
+            m = re.match(rf"^\s*{re.escape(key)}\s*=\s*(.*?)\s*(#.*)?$", self._lines[line - 1])
+            if m and m.group(1):
+                return m.group(1) if len(m.group(1)) <= 40 else shorten(m.group(1))
+        return _shown(value)
 
     def integer(self, table: dict, key: str, line: int | None, lo: int = 0, hi: int | None = None,
                 default=None) -> int:
@@ -103,7 +142,7 @@ class TomlFile:
         v = table[key]
         if isinstance(v, bool) or not isinstance(v, int) or v < lo or (hi is not None and v > hi):
             span = f">= {lo}" if hi is None else f"in [{lo}, {hi}]"
-            raise self.error(f"{key}: expected an integer {span}, got {v!r}", self.key_line(key, line))
+            raise self.error(f"{key}: expected an integer {span}, got {_shown(v)}", self.key_line(key, line))
         return v
 
     def string(self, table: dict, key: str, line: int | None, choices=None, default=None) -> str:
@@ -114,7 +153,7 @@ class TomlFile:
         v = table[key]
         if not isinstance(v, str) or not v.strip() or (choices is not None and v not in choices):
             want = f"one of {', '.join(map(repr, choices))}" if choices is not None else "a non-empty string"
-            raise self.error(f"{key}: expected {want}, got {v!r}", self.key_line(key, line))
+            raise self.error(f"{key}: expected {want}, got {_shown(v)}", self.key_line(key, line))
         return v.strip()
 
     def items(self, table: dict, key: str, line: int | None, kinds=(str,)) -> list:
@@ -123,6 +162,6 @@ class TomlFile:
         v = v if isinstance(v, list) else [v]
         if not v or any(isinstance(x, bool) or not isinstance(x, kinds) for x in v):
             names = " or ".join(k.__name__ for k in kinds)
-            raise self.error(f"{key}: expected a non-empty list of {names}, got {table.get(key)!r}",
+            raise self.error(f"{key}: expected a non-empty list of {names}, got {_shown(table.get(key))}",
                              self.key_line(key, line))
         return v

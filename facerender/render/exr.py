@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import atomic_path
+from ..limits import check_finite
 
 __all__ = ["REC709_CHROMATICITIES", "write_exr", "read_exr", "read_header", "is_complete", "zipper_attr"]
 
@@ -63,6 +64,9 @@ def write_exr(path, rgba: np.ndarray, attributes: dict | None = None, layers: di
     rgba = np.ascontiguousarray(rgba, np.float32)
     if rgba.ndim != 3 or rgba.shape[2] != 4:
         raise ValueError(f"expected (H, W, 4) RGBA, got {rgba.shape}")
+    check_finite(rgba, f"{path}: pixels (not written)")
+    for name, arr in (layers or {}).items():
+        check_finite(arr, f"{path}: {name} layer (not written)")
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage,
               "chromaticities": REC709_CHROMATICITIES}
     for k, v in (attributes or {}).items():
