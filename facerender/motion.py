@@ -162,9 +162,14 @@ def check_move(move: Move, units, what: str | None = None) -> None:
     message (default ``"AU1 side 0"``)."""
     au = units.action_unit(move.au)
     what = what or f"{au.name} side {move.side}"
-    for label, z in (("xstart", move.xstart), ("xstart + displacement", move.target)):
-        if not -LENGTH_ATOL <= z <= au.zipmax + LENGTH_ATOL:
-            raise InputError(f"{what}: {label} = {z:g} outside {au.name}'s [0, {au.zipmax:g}]")
+    from .files.tokens import number_text as f  # numbers as given: 0.2000001, never 0.2
+
+    span = f"{au.name}'s [0, {f(au.zipmax)}]"
+    if not -LENGTH_ATOL <= move.xstart <= au.zipmax + LENGTH_ATOL:
+        raise InputError(f"{what}: xstart = {f(move.xstart)} outside {span}")
+    if not -LENGTH_ATOL <= move.target <= au.zipmax + LENGTH_ATOL:
+        raise InputError(f"{what}: xstart + displacement = {f(move.xstart)} + {f(move.displacement)} = "
+                         f"{f(move.target)} outside {span}")
 
 
 def check_script(script: Script, units) -> None:

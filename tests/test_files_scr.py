@@ -72,11 +72,11 @@ def test_empty_scene_holds(tmp_path, rig):
     ("1\n10 2\n0 AU1 0.0 0.1\n", 3, "expected 2 moves in scene 1, found 1"),
     ("2\n10 1\n0 AU1 0.0 0.1\n", 3, "expected 2 scenes, found 1"),
     ("1\n10 1\n0 AU1 0.0 0.1\n5 1\n", 4, "expected 1 scenes, found more: '5'"),
-    ("1\n10 1\n0 AU1 0.1 0.2\n", 3, "move 1 of scene 1: xstart + displacement = 0.3 outside AU1's [0, 0.2]"),
+    ("1\n10 1\n0 AU1 0.1 0.2\n", 3, "move 1 of scene 1: xstart + displacement = 0.1 + 0.2 = 0.30000000000000004 outside AU1's [0, 0.2]"),
     ("1\n10 1\n0 AU1 -0.1 0.1\n", 3, "move 1 of scene 1: xstart = -0.1 outside AU1's [0, 0.2]"),
     ("1\n10 1\n2 AU1 0.0 0.1\n", 3, "expected the side of move 1 of scene 1 (0 = left, 1 = right) in 0..1, got 2"),
     ("1\n10 2\n0 AU1 0.0 0.1\n0 AU1 0.0 0.2\n", 2, "scene 1: AU1 side 0 moves twice in one scene"),
-    ("1\n0 1\n0 AU1 0.0 0.1\n", 2, "expected the number of frames of scene 1 >= 1, got 0"),
+    ("1\n0 1\n0 AU1 0.0 0.1\n", 2, "expected the number of frames of scene 1 in 1..9999999, got 0"),
     ("1.5\n", 1, "expected an integer for the number of scenes, got '1.5'"),
 ])
 def test_malformed(tmp_path, capsys, text, line, message):

@@ -2,10 +2,10 @@
 
 The A.2.1 grammar has a five-line head::
 
-    name                  the AU number (integer; "AU<name>" is the AU's name)
-    r g b                 zipper colour (3 floats)
+    name                  the AU number (integer 1..9999; "AU<name>" is the AU's name)
+    r g b                 zipper colour (3 floats in [0, 1])
     symmetry              OFF = 0, ON = 1, MEDIAL = 2
-    zipmax                the longest a zipper may be pulled (float)
+    zipmax                the longest a zipper may be pulled (float in (0, 100])
     num_aff               number of affectors on each side (integer)
 
 The files Appendix A.2.2 prints (and that we ship in data/rig/) have a four-line head,
@@ -16,9 +16,9 @@ name (``au12.au`` -> ``AU12``) and the symmetry is OFF, as section 5.3 sets it f
 
 Then, for each side (left first; one side only for MEDIAL)::
 
-    origin                3 floats
+    origin                3 floats (mask units, each in [-100, 100])
     zipper                3 floats (the moving end of the strip)
-    label                 one word
+    label                 one word (printable, at most 64 characters)
     loc.x loc.y           label position (2 floats, screen VDC)
     then num_aff affectors:
         lmin lmax         active range of the zipper length (2 floats)
@@ -26,7 +26,9 @@ Then, for each side (left first; one side only for MEDIAL)::
         mus_file          num_mus muscle file names
 
 Muscle file names resolve against the folder of the .au file, a leading ``data/``
-dropped (:func:`facerender.files.tokens.resolve_reference`).
+dropped (:func:`facerender.files.tokens.resolve_reference`). Pulled to zipmax, one zipper
+may move a control point by at most :data:`facerender.limits.MAX_REACH` (its affectors'
+ranges times their muscles' mobilities).
 
 Which head a file has is decided by its shape. In the four-line head the value after
 ``num_aff`` starts a line of three (the origin vector); in the five-line head the three
@@ -41,12 +43,20 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import numpy as np
+
+from ..atomic import write_text
+from ..errors import shorten
+from ..limits import MAX_COORDINATE, MAX_REACH
 from ..muscles.model import ActionUnit, Affector, Symmetry, Zipper
 from .mus import THESIS_GRID, format_mus, parse_mus
-from ..atomic import write_text
-from .tokens import Tokens, format_float, is_number, resolve_reference
+from .tokens import Tokens, format_float, is_integer, is_number, number_text, resolve_reference
 
-__all__ = ["read_au", "write_au", "format_au"]
+__all__ = ["read_au", "write_au", "format_au", "MAX_AU_NUMBER"]
+
+_AU_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]{0,31}")
+#: The largest AU number a file may give (FACS numbers run to the 90s).
+MAX_AU_NUMBER = 9999
 
 
 def _five_line_head(tok: Tokens) -> bool:
@@ -63,7 +73,7 @@ def _five_line_head(tok: Tokens) -> bool:
 
 
 def _name_from_file(path: Path) -> str:
-    m = re.fullmatch(r"au(\d+)", path.stem, flags=re.IGNORECASE)
+    m = re.fullmatch(r"au([0-9]{1,9})", path.stem, flags=re.IGNORECASE)
     return f"AU{int(m.group(1))}" if m else path.stem
 
 
@@ -91,19 +101,22 @@ def read_au(path: str | Path, grid: tuple[int, int] = THESIS_GRID) -> ActionUnit
     tok = Tokens(path, "AU file")
     cache: dict[Path, object] = {}
     if _five_line_head(tok):
-        word, line = tok.word("the AU number")
-        name = f"AU{int(word)}" if word.isdigit() else word
-        color = tok.vector("the zipper colour")
+        nxt = tok.peek()
+        if nxt is not None and is_integer(nxt[0]):
+            name = f"AU{tok.int('the AU number', 1, MAX_AU_NUMBER)}"
+        else:
+            name, line = tok.word("the AU number")
+            if not _AU_NAME.fullmatch(name):
+                raise tok.error(f"expected the AU number (an integer such as 12) or an AU name (ASCII letters, "
+                                f"digits and _, at most 32), got {shorten(name)}", line)
+        color = _color(tok)
         symmetry = Symmetry(tok.int("symmetry (OFF = 0, ON = 1, MEDIAL = 2)", 0, 2))
     else:
         tok.word("the AU number placeholder")
         name = _name_from_file(path)
-        color = tok.vector("the zipper colour")
+        color = _color(tok)
         symmetry = Symmetry.OFF
-    line = tok.line()
-    zipmax = tok.float("zipmax")
-    if not zipmax > 0:
-        raise tok.error(f"expected a positive zipmax, got {zipmax}", line)
+    zipmax = tok.float("zipmax", 0.0, MAX_COORDINATE, open_lo=True)
     num_aff = tok.int("the number of affectors", 1)
     zippers = []
     for side in range(1 if symmetry == Symmetry.MEDIAL else 2):
@@ -112,20 +125,50 @@ def read_au(path: str | Path, grid: tuple[int, int] = THESIS_GRID) -> ActionUnit
     return ActionUnit(name, color, zipmax, symmetry, tuple(zippers))
 
 
+def _color(tok: Tokens) -> tuple:
+    return tuple(tok.float(f"the zipper colour ({c})", 0.0, 1.0) for c in "rgb")
+
+
+def _check_reach(tok: Tokens, where: str, affectors, lines) -> None:
+    """InputError unless pulling the zipper to zipmax moves every control point by at
+    most :data:`~facerender.limits.MAX_REACH` (each affector's muscles summed at a point,
+    times its range; bounded by the triangle inequality), at the line of the affector that
+    moves the point most."""
+    reach: dict = {}
+    for a, aff in enumerate(affectors):
+        pull: dict = {}
+        for mus in aff.muscles:
+            for rc in mus.points:
+                pull[rc] = pull.get(rc, 0.0) + mus.mobility * mus.unit
+        for rc, v in pull.items():
+            total, parts = reach.get(rc, (0.0, []))
+            share = (aff.lmax - aff.lmin) * float(np.linalg.norm(v))
+            reach[rc] = (total + share, parts + [(share, a)])
+    for rc, (total, parts) in reach.items():
+        if total > MAX_REACH:
+            share, a = max(parts)
+            aff = affectors[a]
+            files = ", ".join(shorten(f) for f, m in zip(aff.files, aff.muscles) if rc in m.points)
+            raise tok.error(f"the {where} zipper can move control point {rc} by {number_text(total)} mask units; "
+                            f"at most {MAX_REACH:g} (lmax - lmin times the mobility of {files})", lines[a])
+
+
 def _read_side(tok, path, side, zipmax, num_aff, grid, cache) -> Zipper:
     where = ("left", "right")[side]
     origin = tok.vector(f"the {where} origin")
     point = tok.vector(f"the {where} zipper vector")
-    label = tok.text(f"the {where} label")
+    label = tok.name(f"the {where} label")
     label_pos = tok.vector(f"the {where} label position", 2)
-    affectors = []
+    affectors, lines = [], []
     for a in range(num_aff):
         what = f"{where} affector {a + 1} of {num_aff}"
         line = tok.line()
+        lines.append(line)
         lmin = tok.float(f"lmin of the {what}")
         lmax = tok.float(f"lmax of the {what}")
         if not 0.0 <= lmin <= lmax <= zipmax:
-            raise tok.error(f"expected 0 <= lmin <= lmax <= zipmax ({zipmax}) for the {what}, got {lmin} {lmax}", line)
+            raise tok.error(f"expected 0 <= lmin <= lmax <= zipmax ({number_text(zipmax)}) for the {what}, "
+                            f"got {number_text(lmin)} {number_text(lmax)}", line)
         num_mus = tok.int(f"the number of muscles of the {what}", 1)
         files, muscles = [], []
         for m in range(num_mus):
@@ -135,6 +178,7 @@ def _read_side(tok, path, side, zipmax, num_aff, grid, cache) -> Zipper:
             files.append(ref)
             muscles.append(cache[target])
         affectors.append(Affector(lmin, lmax, tuple(muscles), tuple(files)))
+    _check_reach(tok, where, affectors, lines)
     return Zipper(origin, point, label, label_pos, tuple(affectors))
 
 

@@ -34,7 +34,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, shorten
+from ..limits import MAX_CSV_BYTES
+from .tokens import read_input, split_lines
 
 __all__ = ["AUTrack", "read_au_csv", "MAX_INTENSITY"]
 
@@ -92,9 +94,9 @@ def _float(row, col, name, path, line, allow_nan=False) -> float:
     try:
         value = float(text) if text else math.nan
     except ValueError:
-        raise InputError(f"expected a number for {name}, got {text!r}", path, line) from None
+        raise InputError(f"expected a number for {name}, got {shorten(text)}", path, line) from None
     if math.isinf(value) or (math.isnan(value) and not allow_nan):
-        raise InputError(f"expected a finite number for {name}, got {text!r}", path, line)
+        raise InputError(f"expected a finite number for {name}, got {shorten(text)}", path, line)
     return value
 
 
@@ -120,13 +122,13 @@ def read_au_csv(path, source_fps: float | None = None) -> AUTrack:
         py-feat file without ``source_fps``, no rows.
     """
     path = Path(path)
+    text = read_input(path, "AU track", limit=MAX_CSV_BYTES, encoding="utf-8-sig")
+    lines = split_lines(text)
+    reader = csv.reader(lines)
     try:
-        text = path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise InputError(f"AU track not found: {path}", path) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read AU track: {exc}", path) from None
-    rows = list(csv.reader(text.splitlines()))
+        rows = list(reader)
+    except csv.Error as exc:  # a field over the csv module's limit, a NUL byte
+        raise InputError(f"not a CSV file: {shorten(str(exc), 100)}", path, reader.line_num or 1) from None
     if not rows:
         raise InputError("empty file; expected an OpenFace or py-feat CSV header", path, 1)
     cols = _columns(rows[0])

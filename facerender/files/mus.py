@@ -1,7 +1,8 @@
 """Muscle files (.mus), Appendix A.2.1::
 
-    dir.x dir.y dir.z     direction of pull (3 floats; normalised on use)
-    mobility              float
+    dir.x dir.y dir.z     direction of pull (3 floats, each in [-100, 100], at least 1e-6
+                          long; normalised on use)
+    mobility              float in [-100, 100] (facerender.limits.MAX_MOBILITY)
     numpts                number of control points, 1..10 (integer)
     row col               numpts pairs of control point indices (integers)
 
@@ -20,8 +21,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..muscles.model import MAX_MUSCLE_POINTS, Muscle
 from ..atomic import write_text
+from ..limits import MAX_MOBILITY
+from ..muscles.model import MAX_MUSCLE_POINTS, Muscle
 from .tokens import Tokens, format_float
 
 __all__ = ["read_mus", "write_mus", "THESIS_GRID"]
@@ -55,19 +57,16 @@ def read_mus(path: str | Path, grid: tuple[int, int] = THESIS_GRID) -> Muscle:
 def parse_mus(tok: Tokens, grid: tuple[int, int] = THESIS_GRID) -> Muscle:
     """Read a muscle from a token stream that holds exactly one (see :func:`read_mus`)."""
     rows, cols = grid
-    line = tok.line()
-    direction = tok.vector("the muscle direction")
-    if not any(direction):
-        raise tok.error("expected a non-zero muscle direction, got 0 0 0", line)
-    mobility = tok.float("mobility")
+    direction = tok.direction("the muscle direction")
+    mobility = tok.float("mobility", -MAX_MOBILITY, MAX_MOBILITY)
     n = tok.int("the number of control points", 1, MAX_MUSCLE_POINTS)
     points = []
     for i in range(n):
         if tok.at_end():
             raise tok.error(f"expected {n} control points, found {i}")
         line = tok.line()
-        r = tok.int(f"the row of control point {i + 1}")
-        c = tok.int(f"the column of control point {i + 1}")
+        r = tok.int(f"the row of control point {i + 1}", high=None)
+        c = tok.int(f"the column of control point {i + 1}", high=None)
         if not (0 <= r < rows and 0 <= c < cols):
             raise tok.error(f"control point ({r}, {c}) outside the {rows} x {cols} grid", line)
         points.append((r, c))

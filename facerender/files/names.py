@@ -15,11 +15,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import InputError
 from ..atomic import write_text
-from .tokens import Tokens, is_number, resolve_reference
+from ..errors import shorten
+from .tokens import Tokens, check_reference, is_number, resolve_reference
 
-__all__ = ["NameFile", "read_names", "write_names", "format_names"]
+__all__ = ["NameFile", "read_names", "write_names", "format_names", "MAX_AUS"]
+
+#: Action Unit files one rig may list (FACS has under 100 AUs; two sides each).
+MAX_AUS = 1000
 
 
 @dataclass(frozen=True)
@@ -60,15 +63,14 @@ def read_names(path: str | Path) -> NameFile:
     tok = Tokens(path, "name file")
     patch, line = tok.word("the spline patch file name")
     if is_number(patch):
-        raise tok.error(f"expected the spline patch file name (.spl), got {patch!r}", line)
-    if not resolve_reference(path.parent, patch).is_file():
-        raise InputError(f"spline patch file not found: {resolve_reference(path.parent, patch)}", path, line)
-    num = tok.int("the number of AU files", 1)
+        raise tok.error(f"expected the spline patch file name (.spl), got {shorten(patch)}", line)
+    check_reference(resolve_reference(path.parent, patch), "spline patch file", patch, path, line)
+    num = tok.int("the number of AU files", 1, MAX_AUS)
     refs = []
     for i in range(num):
         refs.append(tok.reference(path.parent, "AU file", num, i)[0])
     if not tok.at_end():
-        raise tok.error(f"expected {num} AU files, found more: {tok.peek()[0]!r}")
+        raise tok.error(f"expected {num} AU files, found more: {shorten(tok.peek()[0])}")
     return NameFile(patch, tuple(refs), path.parent)
 
 

@@ -2,7 +2,8 @@
 
     num_scenes            number of scenes (integer)
     then for each scene:
-        num_frames        frames the scene lasts (integer, >= 1)
+        num_frames        frames the scene lasts (integer, >= 1; the whole script at most
+                          facerender.limits.MAX_FRAMES, 10^7, with frame 0)
         num_moves         moves in this scene (integer, >= 0; 0 holds the face)
         then for each move:
             side          0 = left, 1 = right (integer; MEDIAL AUs: 0)
@@ -20,10 +21,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import InputError
-from ..motion import Move, Scene, Script, check_move, scene_moves
 from ..atomic import write_text
-from .tokens import Tokens, format_float
+from ..errors import InputError, shorten
+from ..limits import MAX_FRAMES
+from ..motion import Move, Scene, Script, check_move, scene_moves
+from .tokens import Tokens, format_float, is_integer
 
 __all__ = ["read_script", "write_script", "format_script"]
 
@@ -52,13 +54,18 @@ def read_script(path: str | Path, rig) -> Script:
     path = Path(path)
     tok = Tokens(path, "script")
     units = rig
-    num_scenes = tok.int("the number of scenes", 1)
+    num_scenes = tok.int("the number of scenes", 1, MAX_FRAMES - 1)
     scenes = []
+    total = 1  # frame 0
     for s in range(num_scenes):
         if tok.at_end():
             raise tok.error(f"expected {num_scenes} scenes, found {s}")
         scene_line = tok.line()
-        num_frames = tok.int(f"the number of frames of scene {s + 1}", 1)
+        num_frames = tok.int(f"the number of frames of scene {s + 1}", 1, MAX_FRAMES - 1)
+        total += num_frames
+        if total > MAX_FRAMES:
+            raise InputError(f"scene {s + 1} takes the script to {total} frames; a script has at most "
+                             f"{MAX_FRAMES} (facerender.limits.MAX_FRAMES)", path, scene_line)
         num_moves = tok.int(f"the number of moves of scene {s + 1}", 0)
         moves = []
         for m in range(num_moves):
@@ -68,12 +75,12 @@ def read_script(path: str | Path, rig) -> Script:
             side_line = tok.line()
             side = tok.int(f"the side of {what} (0 = left, 1 = right)", 0, 1)
             name, name_line = tok.word(f"the AU of {what}")
-            if name.isdigit():
+            if is_integer(name) and len(name) < 10:
                 name = f"AU{int(name)}"
             try:
                 au = units.action_unit(name)
             except InputError:
-                raise InputError(f"unknown AU {name!r} in script; the rig has {', '.join(units.au_names())}",
+                raise InputError(f"unknown AU {shorten(name)} in script; the rig has {', '.join(units.au_names())}",
                                  path, name_line) from None
             if side not in au.sides:
                 raise InputError(f"{au.name} is MEDIAL and has only side 0, got side {side}", path, side_line)
@@ -93,7 +100,7 @@ def read_script(path: str | Path, rig) -> Script:
             raise InputError(f"scene {s + 1}: {exc.message}", path, scene_line) from None
         scenes.append(scene)
     if not tok.at_end():
-        raise tok.error(f"expected {num_scenes} scenes, found more: {tok.peek()[0]!r}")
+        raise tok.error(f"expected {num_scenes} scenes, found more: {shorten(tok.peek()[0])}")
     return Script(tuple(scenes), path)
 
 

@@ -37,9 +37,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import write_text
+from ..limits import MAX_COORDINATE
 from ..skin.patch import EyeGlobe, SplinePatch, TrimCurve
 from ..skin.trim import check_trims
-from ..atomic import write_text
 from .tokens import Tokens, format_float
 
 __all__ = ["MAGIC", "read_spl", "write_spl", "format_spl"]
@@ -63,7 +64,7 @@ def _knots(tok: Tokens, keyword: str, n_points: int) -> np.ndarray:
     count = tok.int(f"the number of {keyword}")
     if count != n_points + 4:
         raise tok.error(f"expected {n_points + 4} {keyword} (points + 4 for a cubic), got {count}", line)
-    knots = np.array([tok.float(f"{keyword}[{i}]") for i in range(count)])
+    knots = np.array([tok.float(f"{keyword}[{i}]", 0.0, 1.0) for i in range(count)])
     if np.any(np.diff(knots) < 0) or knots[0] < 0 or knots[-1] > 1:
         raise tok.error(f"expected {keyword} non-decreasing in [0, 1]", line)
     if np.any(knots[:4] != knots[0]) or np.any(knots[-4:] != knots[-1]):
@@ -80,7 +81,7 @@ def read_spl(path: str | Path) -> SplinePatch:
         raise tok.error(f"expected '{MAGIC} {VERSION}' on the first line, got {magic!r}", line)
     tok.int("the format version", VERSION, VERSION)
     _keyword(tok, "name")
-    name = tok.text("the patch name")
+    name = tok.name("the patch name")
     _keyword(tok, "grid")
     rows = tok.int("rows", 4, 64)
     cols = tok.int("columns", 4, 64)
@@ -118,7 +119,7 @@ def read_spl(path: str | Path) -> SplinePatch:
     holes = []
     for _ in range(tok.int("the number of holes", 0, 32)):
         _keyword(tok, "hole")
-        hname = tok.text("the hole name")
+        hname = tok.name("the hole name")
         line = tok.line()
         order = tok.int("the trim curve order (2 linear or 4 cubic)", 2, 4)
         if order == 3:
@@ -133,12 +134,9 @@ def read_spl(path: str | Path) -> SplinePatch:
     eyes = []
     for _ in range(tok.int("the number of eyes", 0, 8)):
         _keyword(tok, "eye")
-        ename = tok.text("the eye name")
+        ename = tok.name("the eye name")
         center = np.array(tok.vector(f"eye {ename} centre"))
-        line = tok.line()
-        radius = tok.float(f"eye {ename} radius")
-        if radius <= 0:
-            raise tok.error(f"expected a positive radius for eye {ename}, got {radius}", line)
+        radius = tok.float(f"the radius of eye {ename}", 0.0, MAX_COORDINATE, open_lo=True)
         eyes.append(EyeGlobe(ename, center, radius))
     _keyword(tok, "end")
     tok.expect_end("patch file")

@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..limits import MIN_DIRECTION
 
 __all__ = ["Symmetry", "Muscle", "Affector", "Zipper", "ActionUnit", "ActionUnits", "ZipperKey", "side_name",
            "key_text"]
@@ -94,8 +95,8 @@ class Muscle:
         object.__setattr__(self, "points", tuple((int(r), int(c)) for r, c in self.points))
         if len(self.direction) != 3 or not all(math.isfinite(x) for x in self.direction):
             raise ValueError(f"a muscle direction is 3 finite floats, got {self.direction}")
-        if not any(self.direction):
-            raise ValueError("a muscle direction must not be the zero vector")
+        if math.hypot(*self.direction) < MIN_DIRECTION:
+            raise ValueError(f"a muscle direction must not be (near) the zero vector, got {self.direction}")
         if not 1 <= len(self.points) <= MAX_MUSCLE_POINTS:
             raise ValueError(f"a muscle moves 1 to {MAX_MUSCLE_POINTS} points, got {len(self.points)}")
 
@@ -229,7 +230,7 @@ class ActionUnit:
     def number(self) -> int | None:
         """The FACS number (12 for ``"AU12"``), or None for a name without one."""
         digits = self.name[2:] if self.name.upper().startswith("AU") else self.name
-        return int(digits) if digits.isdigit() else None
+        return int(digits) if digits.isascii() and digits.isdigit() and len(digits) < 20 else None
 
     def keys(self) -> list:
         return [(self.name, s) for s in self.sides]
