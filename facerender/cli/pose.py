@@ -27,6 +27,7 @@ def add_arguments(p):
 
 
 def run(args) -> int:
+    from ..atomic import output_file
     from ..meshio import MESH_FORMATS, write_control_points, write_mesh
     from ..skin.tessellate import check_density
     from .options import load_face, parse_res
@@ -35,9 +36,14 @@ def run(args) -> int:
     if suffix not in MESH_FORMATS + _STILLS:
         raise InputError(f"--out must end in .obj, .ply, .exr or .png, got {args.out.name!r}")
     density = None if args.density is None else check_density(args.density, "--density")
+    output_file(args.out)
+    if args.control_points:
+        output_file(args.control_points, "--control-points")
     if suffix in _STILLS:
+        from ..render.scene import load_scene
         from ..render.settings import RenderSettings
 
+        load_scene(args.scene)  # a bad scene file stops here, before any work
         w, h = parse_res(args.res)
         aovs = tuple(a for a in (args.aov or "").split(",") if a)
         settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, scene=args.scene, aovs=aovs,

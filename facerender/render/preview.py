@@ -8,10 +8,12 @@ it over black; the backdrop covers the frame in both bundled looks).
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 
+from ..atomic import atomic_path, temp_name
 from ..color import save_image, to_srgb8, write_png
 
 __all__ = ["to_srgb8", "write_png", "contact_sheet", "write_mp4", "PreviewSink"]
@@ -59,16 +61,29 @@ def write_mp4(pngs, path, fps: int = 24) -> Path | None:
     # yuv420p needs even sizes: pad by one row/column when odd.
     H, W = h + h % 2, w + w % 2
     path = Path(path)
-    writer = imageio_ffmpeg.write_frames(str(path), (W, H), fps=fps, codec="libx264", pix_fmt_out="yuv420p",
-                                         quality=8, macro_block_size=1, ffmpeg_log_level="error")
-    writer.send(None)
-    for p in pngs:
-        a = np.asarray(Image.open(p).convert("RGB"))
-        if a.shape[:2] != (H, W):
-            a = np.pad(a, ((0, H - a.shape[0]), (0, W - a.shape[1]), (0, 0)), mode="edge")
-        writer.send(np.ascontiguousarray(a))
-    writer.close()
+    with atomic_path(path) as tmp:
+        writer = _mp4_writer(tmp, (W, H), fps)
+        try:
+            for p in pngs:
+                a = np.asarray(Image.open(p).convert("RGB"))
+                if a.shape[:2] != (H, W):
+                    a = np.pad(a, ((0, H - a.shape[0]), (0, W - a.shape[1]), (0, 0)), mode="edge")
+                writer.send(np.ascontiguousarray(a))
+        finally:
+            writer.close()
     return path
+
+
+def _mp4_writer(path, size, fps):
+    """An H.264 encoder (imageio-ffmpeg) into ``path``, primed; the container is named
+    (``-f mp4``) because a temporary file's suffix is ``.partial``."""
+    import imageio_ffmpeg
+
+    writer = imageio_ffmpeg.write_frames(str(path), size, fps=fps, codec="libx264", pix_fmt_out="yuv420p",
+                                         quality=8, macro_block_size=1, ffmpeg_log_level="error",
+                                         output_params=["-f", "mp4"])
+    writer.send(None)
+    return writer
 
 
 class PreviewSink:
@@ -116,15 +131,11 @@ class PreviewSink:
         self._send(srgb)
 
     def _send(self, srgb: np.ndarray) -> None:
-        import imageio_ffmpeg
-
         h, w = srgb.shape[:2]
         if self._writer is None:
             self._size = (w + w % 2, h + h % 2)
-            self._writer = imageio_ffmpeg.write_frames(
-                str(self.out / "preview.mp4"), self._size, fps=self.fps, codec="libx264", pix_fmt_out="yuv420p",
-                quality=8, macro_block_size=1, ffmpeg_log_level="error")
-            self._writer.send(None)
+            self._mp4_tmp = temp_name(self.out / "preview.mp4")
+            self._writer = _mp4_writer(self._mp4_tmp, self._size, self.fps)
         W, H = self._size
         if (h, w) != (H, W):
             srgb = np.pad(srgb, ((0, H - h), (0, W - w), (0, 0)), mode="edge")
@@ -137,6 +148,10 @@ class PreviewSink:
         if self._writer is not None:
             self._writer.close()
             self._writer = None
+            if complete:
+                os.replace(self._mp4_tmp, self.out / "preview.mp4")
+            else:
+                self._mp4_tmp.unlink(missing_ok=True)
         if not complete:
             contact_sheet(pngs, self.out / "contact_sheet.png", thumb=self.thumb)
             write_mp4(pngs, self.out / "preview.mp4", fps=self.fps)
@@ -144,9 +159,24 @@ class PreviewSink:
         _sheet([(f"frame_{k:04d}", self.thumbs[k]) for k in sorted(self.thumbs)], self.out / "contact_sheet.png")
 
     def abort(self) -> None:
-        """Close the encoder after an interrupted run (the MP4 is remade next time)."""
+        """Close the encoder after an interrupted run and drop its unfinished MP4 (it is
+        remade next time)."""
         if self._writer is not None:
             try:
                 self._writer.close()
             finally:
                 self._writer = None
+                self._mp4_tmp.unlink(missing_ok=True)
+
+    def remake_missing(self, frames) -> list[int]:
+        """Make the PNG of each of ``frames`` (complete EXRs) that lacks one, from its EXR;
+        returns the frames remade."""
+        from .exr import read_exr
+
+        remade = []
+        for k in frames:
+            if not self.png_path(k).is_file():
+                rgba, _, _ = read_exr(self.out / f"frame_{k:04d}.exr")
+                write_png(self.png_path(k), rgba)
+                remade.append(int(k))
+        return remade

@@ -15,6 +15,7 @@ import numpy as np
 from .. import __version__
 from ..camera import Camera
 from ..errors import InputError
+from ..limits import check_finite
 from .exr import zipper_attr
 from .materials import part_bsdf
 from .mesh import MeshUpdater
@@ -116,7 +117,10 @@ class FaceRenderer:
     def render_beauty(self) -> np.ndarray:
         """(H, W, 4) float32 RGBA of the scene as it is."""
         img = self._mi.render(self.scene, spp=self.settings.spp, seed=self.settings.seed)
-        return np.array(img, dtype=np.float32)
+        rgba = np.array(img, dtype=np.float32)
+        check_finite(rgba, "the scene renders pixels that are not finite (check its radiance and camera)",
+                     self.spec.path)
+        return rgba
 
     def render_aovs(self) -> dict:
         """{name: (H, W, k)} from the aov-only pass ({} when no AOVs were asked for)."""
@@ -124,6 +128,7 @@ class FaceRenderer:
             return {}
         img = np.array(self._mi.render(self.scene, integrator=self.aov_integrator, spp=self._aov_spp,
                                        seed=self.settings.seed), dtype=np.float32)
+        check_finite(img, "the scene's AOV pass gives values that are not finite", self.spec.path)
         out, i = {}, 0
         for name in self.settings.aovs:
             k = 1 if name == "depth" else 3

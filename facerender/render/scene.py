@@ -19,15 +19,17 @@ radiance       linear RGB (Rec.709 / sRGB primaries, scene-linear)
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..camera import Camera, fit
-from ..errors import InputError
+from ..errors import InputError, shorten
+from ..files.tomlfile import TomlFile
+from ..limits import MAX_SPP, MIN_DIRECTION
 from ..paths import scenes_dir
+from .settings import MAX_SIDE
 
 __all__ = ["SceneSpec", "Camera", "load_scene", "scene_names", "fit_camera", "sampler_dict", "build_scene_dict",
            "look_at"]
@@ -66,53 +68,100 @@ def load_scene(name_or_path: str | Path = "studio") -> SceneSpec:
     p = Path(name_or_path)
     if p.suffix != ".toml":
         p = scenes_dir() / f"{name_or_path}.toml"
-        if not p.is_file():
-            raise InputError(f"no scene {str(name_or_path)!r}; bundled scenes: {', '.join(scene_names())}, "
+        if len(str(name_or_path)) > 200 or not p.is_file():
+            raise InputError(f"no scene {shorten(str(name_or_path))}; bundled scenes: {', '.join(scene_names())}, "
                              "or give the path of a .toml scene file")
-    elif not p.is_file():
-        raise InputError("scene file not found", p)
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        m = getattr(exc, "lineno", None)
-        raise InputError(f"not valid TOML: {exc}", p, m) from None
-    _check(data, p)
-    return SceneSpec(name=str(data.get("name", p.stem)), path=p.resolve(), data=data)
+    f = TomlFile(p, "scene file")
+    _check(f)
+    return SceneSpec(name=str(f.data.get("name", p.stem)), path=p.resolve(), data=f.data)
 
 
-def _vec(d, key, p, n=3, required=True):
-    if key not in d:
+#: The brightest radiance a scene may give (linear RGB; the bundled lights are below 15).
+MAX_RADIANCE = 1e4
+#: The largest path length (Mitsuba's max_depth).
+MAX_DEPTH = 1000
+# Two directions closer than this (sine of the angle) to parallel cannot frame a camera.
+_PARALLEL_SIN = 1e-6
+
+
+def _table(f: TomlFile, data: dict, name: str, index: int | None = None, required: bool = False):
+    """(table, its header line) of ``[name]`` (or ``[[name]]`` number ``index``)."""
+    line = f.table_line(name, index or 0)
+    if name not in data:
         if required:
-            raise InputError(f"missing {key!r} (expected {n} numbers)", p)
-        return None
-    v = d[key]
-    if not (isinstance(v, list) and len(v) == n and all(isinstance(x, (int, float)) for x in v)):
-        raise InputError(f"{key!r} must be a list of {n} numbers, got {v!r}", p)
-    return tuple(float(x) for x in v)
+            raise f.error(f"missing the [{name}] table", 1)
+        return None, line
+    t = data[name] if index is None else data[name][index]
+    if not isinstance(t, dict):
+        raise f.error(f"{name}: expected a table [{name}], got {t!r}"[:200], line or f.key_line(name) or 1)
+    return t, line
 
 
-def _check(data, p):
-    cam = data.get("camera")
-    if not isinstance(cam, dict):
-        raise InputError("missing [camera] table", p)
-    if cam.get("framing", "fit") == "fit":
-        _vec(cam, "direction", p)
+def _not_parallel(f: TomlFile, a, b, what: str, line) -> None:
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    sin = np.linalg.norm(np.cross(a, b)) / (np.linalg.norm(a) * np.linalg.norm(b))
+    if not sin > _PARALLEL_SIN:
+        raise f.error(f"{what}: the view direction and up are parallel; give an up that is not", line)
+
+
+def _check(f: TomlFile) -> None:
+    """Check every value a scene file gives: types, finiteness and ranges, at its line."""
+    data = f.data
+    for key in ("name", "description"):
+        if key in data:
+            f.string(data, key, None)
+    cam, cl = _table(f, data, "camera", required=True)
+    framing = f.string(cam, "framing", cl, choices=("fit", "fixed"), default="fit")
+    up = f.vector(cam, "up", cl, direction=True, default=(0.0, 0.0, 1.0))
+    f.number(cam, "fov", cl, 0.0, 179.0, open_lo=True, default=28.0)
+    if framing == "fit":
+        direction = f.vector(cam, "direction", cl, direction=True)
+        f.number(cam, "margin", cl, 0.0, 100.0, open_lo=True, default=1.15)
     else:
-        _vec(cam, "origin", p)
-        _vec(cam, "target", p)
-    for i, light in enumerate(data.get("light", [])):
-        _vec(light, "position", p)
-        _vec(light, "radiance", p)
-        _vec(light, "size", p, n=2)
-        _vec(light, "target", p, required=False)
-    if "backdrop" in data:
-        for k, n in (("position", 3), ("size", 2), ("albedo", 3)):
-            _vec(data["backdrop"], k, p, n=n)
-    if "ambient" in data:
-        _vec(data["ambient"], "radiance", p)
-    filt = data.get("render", {}).get("filter", "gaussian")
-    if filt not in ("box", "gaussian"):
-        raise InputError(f"render.filter must be 'box' or 'gaussian', got {filt!r}", p)
+        origin = f.vector(cam, "origin", cl)
+        target = f.vector(cam, "target", cl)
+        direction = np.subtract(target, origin)
+        if np.linalg.norm(direction) < MIN_DIRECTION:
+            raise f.error("camera: origin and target are the same point", f.key_line("target", cl))
+    _not_parallel(f, direction, up, "camera", f.key_line("up", cl))
+    render, rl = _table(f, data, "render")
+    if render is not None:
+        for key in ("width", "height"):
+            f.integer(render, key, rl, 1, MAX_SIDE, default=0)
+        f.integer(render, "spp", rl, 1, MAX_SPP, default=0)
+        f.integer(render, "max_depth", rl, 1, MAX_DEPTH, default=0)
+        f.string(render, "filter", rl, choices=("box", "gaussian"), default="box")
+    skin, sl = _table(f, data, "skin")
+    if skin is not None:
+        if "preset" in skin:
+            f.string(skin, "preset", sl)
+        f.vector(skin, "kd", sl, lo=0.0, bound=1.0, default=())
+        f.number(skin, "ks", sl, 0.0, 1.0, default=0.0)
+        f.number(skin, "exponent", sl, 0.0, 1e4, default=0.0)
+    eyes, el = _table(f, data, "eyes")
+    if eyes is not None:
+        f.vector(eyes, "iris", el, lo=0.0, bound=1.0, default=())
+    ambient, al = _table(f, data, "ambient")
+    if ambient is not None:
+        f.vector(ambient, "radiance", al, lo=0.0, bound=MAX_RADIANCE)
+    lights = data.get("light", [])
+    if not isinstance(lights, list):
+        raise f.error("light: expected [[light]] tables", f.key_line("light") or 1)
+    for i in range(len(lights)):
+        light, ll = _table(f, data, "light", i)
+        if "name" in light:
+            f.string(light, "name", ll)
+        position = f.vector(light, "position", ll)
+        f.vector(light, "size", ll, n=2, lo=MIN_DIRECTION)
+        f.vector(light, "radiance", ll, lo=0.0, bound=MAX_RADIANCE)
+        target = f.vector(light, "target", ll, default=())
+        if target and np.linalg.norm(np.subtract(target, position)) < MIN_DIRECTION:
+            raise f.error("light: position and target are the same point", f.key_line("target", ll))
+    backdrop, bl = _table(f, data, "backdrop")
+    if backdrop is not None:
+        f.vector(backdrop, "position", bl)
+        f.vector(backdrop, "size", bl, n=2, lo=MIN_DIRECTION)
+        f.vector(backdrop, "albedo", bl, lo=0.0, bound=1.0)
 
 
 def fit_camera(spec: SceneSpec, bounds: np.ndarray, aspect: float = 1.0) -> Camera:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import InputError
+from ..limits import MAX_SPP
 
 __all__ = ["AOVS", "PRESETS", "RenderSettings", "MAX_SIDE"]
 
@@ -61,8 +62,10 @@ class RenderSettings:
             raise InputError(f"resolution must be positive integers, got {self.width}x{self.height}")
         if self.width > MAX_SIDE or self.height > MAX_SIDE:
             raise InputError(f"resolution {self.width}x{self.height} is larger than {MAX_SIDE} pixels a side")
-        if not (isinstance(self.spp, int) and self.spp > 0):
-            raise InputError(f"--spp must be a positive integer, got {self.spp!r}")
+        if not (isinstance(self.spp, int) and 0 < self.spp <= MAX_SPP):
+            raise InputError(f"--spp must be an integer in 1..{MAX_SPP}, got {self.spp!r}")
+        if not (isinstance(self.aov_spp, int) and 0 < self.aov_spp <= MAX_SPP):
+            raise InputError(f"the AOV pass' spp must be an integer in 1..{MAX_SPP}, got {self.aov_spp!r}")
         if not (isinstance(self.seed, int) and 0 <= self.seed < 2**32):
             raise InputError(f"--seed must be an integer in [0, 2^32), got {self.seed!r}")
         if self.rfilter not in ("box", "gaussian"):
