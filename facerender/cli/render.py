@@ -66,9 +66,12 @@ def run(args) -> int:
     from ..motion import Timeline
     from .options import load_face, parse_frames
 
+    from ..atomic import output_folder
+
     if not args.script.is_file():
         raise InputError("script not found", args.script)
     settings = settings_from_args(args)
+    output_folder(args.out)  # a file, a read-only folder: said now, before any work
     if args.frames is not None:
         parse_frames(args.frames, 1 << 62)  # syntax and order now; the range once the script is read
     if args.format == "exr":

@@ -8,6 +8,7 @@ only), then stops.
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -59,17 +60,20 @@ def run_local(jobs, worker, sink, *, progress: bool = True, desc: str = "render"
                 bar.update(1)
                 if on_frame is not None:
                     on_frame(job.index)
-        except BaseException:
-            for f in pending:  # frames handed over are finished (whole files), then stop
-                f.result()
-            sink.abort()
-            raise
-        finally:
             t = time.perf_counter()
-            for f in pending:
-                files.append(f.result())
+            while pending:
+                files.append(pending.pop(0).result())
             timings["wait"].append(time.perf_counter() - t)
-            bar.close()
+        except BaseException:
+            try:  # frames handed over are finished (whole files), then stop
+                for f in pending:
+                    with contextlib.suppress(Exception):
+                        f.result()
+            finally:
+                sink.abort()
+                bar.close()
+            raise
+    bar.close()
     sink.finish()
     for k, v in sink.timings.items():
         timings[k] = v

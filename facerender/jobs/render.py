@@ -24,7 +24,8 @@ FORMATS = ("exr", "obj", "ply")
 class RenderResult:
     """What a render did.
 
-    ``rendered`` / ``skipped``: frame numbers; ``timings``: wall seconds per frame by stage
+    ``rendered`` / ``skipped``: frame numbers (``remade_previews``: skipped frames whose
+    missing PNG was made again from the EXR); ``timings``: wall seconds per frame by stage
     (``shape``, ``upload``, ``render``, ``aov``, ``write`` (on the writer thread), ``wait``
     (the main thread blocked on the writer)), CPU seconds (``cpu_shape``, ``cpu_upload``,
     ``cpu_render`` (the process, all threads, during render + aov), ``cpu_write`` (the
@@ -38,6 +39,7 @@ class RenderResult:
     files: list = field(default_factory=list)
     timings: dict = field(default_factory=dict)
     variant: str = ""
+    remade_previews: list = field(default_factory=list)
 
 
 def render_script(script, out, face, *, settings=None, frames=None, fmt: str = "exr", resume: bool = False,
@@ -97,37 +99,41 @@ def render_frames(face, poses, out, *, settings=None, frames=None, fmt: str = "e
     todo = range(len(poses)) if frames is None else frames
     if len(todo) and (todo[0] < 0 or todo[-1] >= len(poses)):
         raise InputError(f"--frames {todo[0]}:{todo[-1]}: the script has {len(poses)} frames (0..{len(poses) - 1})")
-    out = Path(out)
-    result = RenderResult(out=out, frames=list(todo))
+    result = RenderResult(out=Path(out), frames=list(todo))
+    from .local import run_local
+    from .sink import open_folder
 
-    if fmt in ("obj", "ply"):
-        from .local import run_local
-        from .sink import MeshSink
-        from .workers import MeshWorker
+    out, lock = open_folder(out)  # first: a second render into the folder stops here, at once
+    try:
+        if fmt in ("obj", "ply"):
+            from .sink import MeshSink
+            from .workers import MeshWorker
 
-        jobs, result.skipped = plan_frames(poses, todo, fmt, out, resume=resume)
-        sink = MeshSink(out)
-        setup = time.perf_counter() - t_setup
-        run = run_local(jobs, MeshWorker(face), sink, progress=progress, desc="meshes", on_frame=on_frame,
-                        skipped=len(result.skipped))
-    else:
-        from ..render.exr import is_complete
-        from .local import run_local
-        from .sink import FrameSink
-        from .workers import RenderWorker
+            jobs, result.skipped = plan_frames(poses, todo, fmt, out, resume=resume)
+            sink = MeshSink(out, lock=lock)
+            worker = MeshWorker(face)
+        else:
+            from ..render.exr import is_complete
+            from .sink import FrameSink
+            from .workers import RenderWorker
 
-        worker = RenderWorker(face, settings, script)
-        result.variant = worker.variant
-        scene_text = worker.renderer.spec.text()
+            worker = RenderWorker(face, settings, script)
+            result.variant = worker.variant
+            scene_text = worker.renderer.spec.text()
 
-        def hash_of(pose):
-            return settings_hash(settings, worker.variant, script_text, scene_text, face.mask, pose)
+            def hash_of(pose):
+                return settings_hash(settings, worker.variant, script_text, scene_text, face.mask, pose)
 
-        jobs, result.skipped = plan_frames(poses, todo, "exr", out, resume=resume, hash_of=hash_of,
-                                           is_done=is_complete)
-        sink = FrameSink(out, previews, [j.index for j in jobs], len(poses))
-        setup = time.perf_counter() - t_setup
-        run = run_local(jobs, worker, sink, progress=progress, on_frame=on_frame, skipped=len(result.skipped))
+            jobs, result.skipped = plan_frames(poses, todo, "exr", out, resume=resume, hash_of=hash_of,
+                                               is_done=is_complete)
+            sink = FrameSink(out, previews, [j.index for j in jobs], len(poses), skipped=result.skipped, lock=lock)
+            result.remade_previews = sink.remade
+    except BaseException:
+        lock.release()
+        raise
+    setup = time.perf_counter() - t_setup
+    run = run_local(jobs, worker, sink, progress=progress, desc="meshes" if fmt != "exr" else "render",
+                    on_frame=on_frame, skipped=len(result.skipped))
     result.rendered = [j.index for j in jobs]
     result.files = run["files"]
     result.timings = run["timings"]
