@@ -13,7 +13,7 @@ def main(width=900, height=320, pad=56):
 
     from facerender.files.timeline import read_timeline
     from facerender.motion import frame_lengths
-    from facerender.muscles import load_rig
+    from facerender.files.rig import load_rig
     from facerender.timing import compile_timeline, event_frames
 
     rig = load_rig()

@@ -272,7 +272,8 @@ def pose_events(pose, rig, start: float, phases: Phases = POSED) -> tuple:
 
     Examples
     --------
-    >>> from facerender.muscles import load_rig, parse_facs
+    >>> from facerender.files.rig import load_rig
+    >>> from facerender.muscles import parse_facs
     >>> rig = load_rig()
     >>> [(e.au, e.side) for e in pose_events(parse_facs("1+L12C", rig), rig, 0.25)]
     [('AU1', 'both'), ('AU12', 'L')]

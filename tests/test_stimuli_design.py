@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from facerender.errors import InputError
-from facerender.muscles import load_rig, parse_facs
+from facerender.files.rig import load_rig
+from facerender.muscles import parse_facs
 from facerender.render.views import turn, view_camera
 from facerender.stimuli.catalog import cell_files, cell_row, columns, is_complete, write_sidecar
 from facerender.stimuli.design import check_design, read_design

@@ -47,7 +47,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..files.timeline import parse_au_name
 from ..files.tomlfile import TomlFile
-from ..muscles.facs import INTENSITY, split_facs
+from ..muscles.facs import INTENSITY, parse_terms
 from ..skin.conform import RANGES, Conformation
 from ..timing import POSED, Phases
 from .emotions import PROTOTYPES
@@ -128,16 +128,16 @@ def _label(text: str) -> str:
 
 def _apply(expr: str, letter: str, side: str) -> str:
     """The FACS string of ``expr`` with ``letter`` and ``side`` on every term that has none."""
-    terms = split_facs(expr)
+    terms = parse_terms(expr)
     if not terms:
         return "neutral"
     prefix = "" if side == "both" else side
-    return "+".join(f"{s or prefix}{n}{lv or letter}" for s, n, lv in terms)
+    return "+".join(f"{t.side or prefix}{t.number}{t.level or letter}" for t in terms)
 
 
 def _side_of(facs: str) -> str:
     """``L`` or ``R`` when every term is one-sided that way, ``both`` when none is, else ``mixed``."""
-    sides = {s or "both" for s, _, _ in split_facs(facs)}
+    sides = {t.side or "both" for t in parse_terms(facs)}
     return sides.pop() if len(sides) == 1 else "mixed"
 
 
@@ -153,10 +153,10 @@ def _expressions(f: TomlFile, table: dict, line) -> list[tuple[str, str, str]]:
     if "facs" in table:
         for v in f.items(table, "facs", line):
             try:
-                split_facs(v)
+                terms = parse_terms(v)
             except InputError as exc:
                 raise f.error(f"facs: {exc.message}", f.key_line("facs", line)) from None
-            out.append((_label(v) if split_facs(v) else "neutral", v.strip(), "facs"))
+            out.append((_label(v) if terms else "neutral", v.strip(), "facs"))
     if "emotions" in table:
         for v in f.items(table, "emotions", line):
             if v.lower() not in PROTOTYPES:
