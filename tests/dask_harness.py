@@ -25,7 +25,7 @@ class LocalDaskCluster:
     """``with LocalDaskCluster(tmp_path, workers=2) as c: ... c.address ... c.kill_worker(0)``."""
 
     def __init__(self, folder: Path, workers: int = 2):
-        self.folder = Path(folder)
+        self.folder = Path(folder)  # also the workers' working folder (not the client's)
         self.n = workers
         self.scheduler = None
         self.workers: list[subprocess.Popen] = []
@@ -34,7 +34,7 @@ class LocalDaskCluster:
     def _spawn(self, args, log):
         env = dict(os.environ, PYTHONUNBUFFERED="1", OMP_NUM_THREADS="1")
         return subprocess.Popen([str(DASK), *args], stdout=open(self.folder / log, "wb"), stderr=subprocess.STDOUT,
-                                env=env, start_new_session=True)
+                                env=env, cwd=self.folder, start_new_session=True)
 
     def __enter__(self):
         self.folder.mkdir(parents=True, exist_ok=True)
@@ -70,9 +70,11 @@ class LocalDaskCluster:
         return (self.folder / name).read_text(errors="replace")
 
     def __exit__(self, *exc):
-        for p in self.workers + [self.scheduler]:
-            if p is not None and p.poll() is None:
-                p.terminate()
+        for p in self.workers:  # test processes: no graceful goodbye needed
+            if p.poll() is None:
+                p.kill()
+        if self.scheduler is not None and self.scheduler.poll() is None:
+            self.scheduler.terminate()
         for p in self.workers + [self.scheduler]:
             if p is not None:
                 try:

@@ -13,6 +13,7 @@ import importlib
 import sys
 
 from ..errors import InputError
+from ..jobs.cluster import ClusterError
 
 __all__ = ["main", "COMMANDS"]
 
@@ -54,6 +55,9 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:
         print(f"facerender {args.command}: {exc}", file=sys.stderr)
         return 2
+    except ClusterError as exc:  # a Dask cluster that cannot go on: one line, not a traceback
+        print(f"facerender {args.command}: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"facerender {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -7,11 +7,11 @@ from pathlib import Path
 
 from ..errors import InputError
 
-HELP = "render a .scr script to EXR frames (or OBJ/PLY meshes) with previews"
+HELP = "render a .scr script (or a .toml FACS timeline) to EXR frames (or OBJ/PLY meshes) with previews"
 
 
 def add_arguments(p):
-    p.add_argument("script", type=Path, metavar="SCRIPT", help="the .scr script")
+    p.add_argument("script", type=Path, metavar="SCRIPT", help="the .scr script, or a .toml timeline (docs/timing.md)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder (created)")
     p.add_argument("--format", choices=("exr", "obj", "ply"), default="exr",
                    help="exr frames (default), or one obj/ply mesh a frame")
@@ -24,12 +24,17 @@ def add_arguments(p):
     p.add_argument("--seed", type=int, default=None, help="sampler seed (default 0)")
     p.add_argument("--filter", choices=("box", "gaussian"), default=None,
                    help="reconstruction filter; box + a fixed seed is bit-identical run to run")
+    p.add_argument("--density", type=int, default=None, metavar="N",
+                   help="skin mesh vertices, about (default: the preset's, else 45000)")
     p.add_argument("--frames", metavar="A:B", help="frames A through B (inclusive); A: or :B or K")
     p.add_argument("--resume", action="store_true", help="skip frames already complete with the same settings")
     p.add_argument("--aov", metavar="LIST", help="extra EXR layers from an aov pass: depth,normal,albedo")
     p.add_argument("--variant", metavar="NAME", help="Mitsuba variant (default llvm_ad_rgb, else scalar_rgb)")
     p.add_argument("--no-preview", action="store_true", help="no PNGs, contact sheet or MP4")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    from .cluster_options import add_cluster_arguments
+
+    add_cluster_arguments(p)
 
 
 def settings_from_args(args):
@@ -57,18 +62,37 @@ def settings_from_args(args):
         base["aovs"] = tuple(a.strip() for a in args.aov.split(",") if a.strip())
     if args.variant:
         base["variant"] = args.variant
+    if getattr(args, "density", None) is not None:
+        from ..skin.tessellate import check_density
+
+        base["density"] = check_density(args.density, "--density")
     return RenderSettings(scene=scene, **base)
 
 
+def read_any_script(path: Path, rig):
+    """(Script, its text for the headers and --resume hash) of a .scr, or of a .toml
+    timeline compiled to one (:func:`facerender.timing.compile_timeline`)."""
+    from ..files.scr import format_script, read_script
+
+    if path.suffix.lower() == ".toml":
+        from ..files.timeline import read_timeline
+        from ..timing import compile_timeline
+
+        script = compile_timeline(read_timeline(path), rig)
+        return script, format_script(script)
+    return read_script(path, rig), path.read_text(encoding="utf-8", errors="replace")
+
+
 def run(args) -> int:
-    from ..files.scr import read_script
     from ..jobs.render import render_frames
     from ..motion import Timeline
+    from .cluster_options import cluster_from_args
     from .options import load_face, parse_frames
 
     if not args.script.is_file():
         raise InputError("script not found", args.script)
     settings = settings_from_args(args)
+    scheduler, workers = cluster_from_args(args)
     if args.frames is not None:
         parse_frames(args.frames, 1 << 62)  # syntax and order now; the range once the script is read
     if args.format == "exr":
@@ -76,12 +100,12 @@ def run(args) -> int:
 
         setup(settings.variant)  # an unusable --variant fails before the rig is read
     face = load_face(args.rig, settings.density)
-    timeline = Timeline(read_script(args.script, face.rig), face.rig)
+    script, script_text = read_any_script(args.script, face.rig)
+    timeline = Timeline(script, face.rig)
     frames = parse_frames(args.frames, len(timeline))
     result = render_frames(face, timeline, args.out, settings=settings, frames=frames, fmt=args.format,
                            resume=args.resume, previews=not args.no_preview, progress=not args.quiet,
-                           script=str(args.script),
-                           script_text=args.script.read_text(encoding="utf-8", errors="replace"))
+                           script=str(args.script), script_text=script_text, scheduler=scheduler, workers=workers)
     what = "meshes" if args.format != "exr" else "frames"
     skipped = f", {len(result.skipped)} already complete" if result.skipped else ""
     print(f"facerender render: {len(result.rendered)} {what} written to {args.out}{skipped}", file=sys.stderr)

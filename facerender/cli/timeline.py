@@ -16,14 +16,6 @@ def add_arguments(p):
     p.add_argument("--rig", type=Path, metavar="NAMEFILE", help="the rig's .file (default: the bundled rig)")
 
 
-def compile_file(path: Path, rig):
-    """The :class:`~facerender.motion.Script` of a timeline file, checked against ``rig``."""
-    from ..files.timeline import read_timeline
-    from ..timing import compile_timeline
-
-    return compile_timeline(read_timeline(path), rig)
-
-
 def run(args) -> int:
     from ..files.scr import write_script
     from ..files.rig import load_rig
@@ -32,7 +24,7 @@ def run(args) -> int:
         raise InputError(f"--out: expected a .scr file name, got {args.out.name!r}")
     if args.rig is not None and not args.rig.is_file():
         raise InputError("rig name file not found", args.rig)
-    script = compile_file(args.timeline, load_rig(args.rig))
+    script = compile_timeline(read_timeline(args.timeline), load_rig(args.rig))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     write_script(args.out, script)
     print(f"facerender timeline: {script.num_frames} frames in {len(script.scenes)} scenes written to {args.out}",

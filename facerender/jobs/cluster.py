@@ -29,7 +29,8 @@ import uuid
 
 __all__ = ["ClusterError", "connect", "run_dask", "CONNECT_TIMEOUT", "NO_WORKER_TIMEOUT"]
 
-#: Seconds to reach a scheduler, and for the first worker to join it.
+#: Seconds for the first worker to join the scheduler (reaching the scheduler itself takes
+#: Dask's ``distributed.comm.timeouts.connect``).
 CONNECT_TIMEOUT = 60.0
 #: Seconds a run may go on with no worker alive before it stops with an error.
 NO_WORKER_TIMEOUT = 120.0
@@ -105,7 +106,8 @@ def connect(scheduler: str | None = None, workers: int | None = None, quiet: boo
         try:
             if scheduler is not None:
                 try:
-                    client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+                    # Dask's own connect timeout (30 s; DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT)
+                    client = Client(scheduler, timeout=dask.config.get("distributed.comm.timeouts.connect"))
                 except (OSError, TimeoutError) as exc:
                     raise ClusterError(f"cannot reach the Dask scheduler at {scheduler}: {exc}; start one with "
                                        "`dask scheduler` and give its tcp://HOST:PORT") from None

@@ -2,8 +2,10 @@
 
 :func:`render_script` is ``facerender render``; :func:`render_frames` does the same for
 any pose source (a :class:`~facerender.motion.Timeline` or a list of poses). Both run
-locally (:func:`facerender.jobs.local.run_local`); a cluster runner takes the same jobs,
-worker and sink.
+locally (:func:`facerender.jobs.local.run_local`) or on a Dask cluster
+(:func:`facerender.jobs.cluster.run_dask`, ``scheduler=`` / ``workers=``): the same jobs
+and sink, and the worker sent as a recipe (:class:`~.workers.RenderRecipe`) that each
+worker process builds once.
 """
 
 from __future__ import annotations
@@ -41,7 +43,8 @@ class RenderResult:
 
 
 def render_script(script, out, face, *, settings=None, frames=None, fmt: str = "exr", resume: bool = False,
-                  previews: bool = True, progress: bool = True, on_frame=None) -> RenderResult:
+                  previews: bool = True, progress: bool = True, on_frame=None, scheduler: str | None = None,
+                  workers: int | None = None) -> RenderResult:
     """Render a .scr script's frames into ``out``: ``frame_0000.exr`` ... plus previews.
 
     Parameters
@@ -64,6 +67,10 @@ def render_script(script, out, face, *, settings=None, frames=None, fmt: str = "
         A tqdm progress bar (frames/s) on stderr.
     on_frame : callable(k), optional
         Called after frame k is handed to the writer (tests use it to interrupt).
+    scheduler : str, optional
+        ``tcp://HOST:PORT`` of a running Dask scheduler: render there.
+    workers : int, optional
+        Render on a local Dask cluster of this many worker processes.
     """
     from ..files.scr import read_script
     from ..motion import Timeline
@@ -74,12 +81,13 @@ def render_script(script, out, face, *, settings=None, frames=None, fmt: str = "
     timeline = Timeline(read_script(script, face.rig), face.rig)
     return render_frames(face, timeline, out, settings=settings, frames=frames, fmt=fmt, resume=resume,
                          previews=previews, progress=progress, on_frame=on_frame, script=str(script),
-                         script_text=script.read_text(encoding="utf-8", errors="replace"))
+                         script_text=script.read_text(encoding="utf-8", errors="replace"), scheduler=scheduler,
+                         workers=workers)
 
 
 def render_frames(face, poses, out, *, settings=None, frames=None, fmt: str = "exr", resume: bool = False,
                   previews: bool = True, progress: bool = True, on_frame=None, script: str = "",
-                  script_text: str = "") -> RenderResult:
+                  script_text: str = "", scheduler: str | None = None, workers: int | None = None) -> RenderResult:
     """Render a pose source as frames 0..len-1 (the work of :func:`render_script`).
 
     ``poses`` is a :class:`~facerender.motion.Timeline` or a list of poses; ``script`` /
@@ -100,36 +108,58 @@ def render_frames(face, poses, out, *, settings=None, frames=None, fmt: str = "e
     out = Path(out)
     result = RenderResult(out=out, frames=list(todo))
 
+    cluster = scheduler is not None or workers is not None
     if fmt in ("obj", "ply"):
-        from .local import run_local
         from .sink import MeshSink
-        from .workers import MeshWorker
+        from .workers import MeshRecipe, MeshWorker
 
         jobs, result.skipped = plan_frames(poses, todo, fmt, out, resume=resume)
         sink = MeshSink(out)
         setup = time.perf_counter() - t_setup
-        run = run_local(jobs, MeshWorker(face), sink, progress=progress, desc="meshes", on_frame=on_frame,
-                        skipped=len(result.skipped))
+        run = _run(jobs, MeshRecipe(face.rig, face.density) if cluster else MeshWorker(face), sink, cluster,
+                   scheduler, workers, progress=progress, desc="meshes", on_frame=on_frame,
+                   skipped=len(result.skipped))
     else:
         from ..render.exr import is_complete
-        from .local import run_local
         from .sink import FrameSink
-        from .workers import RenderWorker
+        from .workers import RenderRecipe, RenderWorker
 
-        worker = RenderWorker(face, settings, script)
-        result.variant = worker.variant
-        scene_text = worker.renderer.spec.text()
+        if cluster:  # the workers build the renderer; here only what the hashes need
+            from ..render.scene import load_scene
+            from ..render.setup import current_variant
+
+            variant = settings.variant or current_variant()
+            scene_text = load_scene(settings.scene).text()
+            worker = RenderRecipe.of(face, settings, variant, script)
+        else:
+            worker = RenderWorker(face, settings, script)
+            variant = worker.variant
+            scene_text = worker.renderer.spec.text()
+        result.variant = variant
 
         def hash_of(pose):
-            return settings_hash(settings, worker.variant, script_text, scene_text, face.mask, pose)
+            return settings_hash(settings, variant, script_text, scene_text, face.mask, pose)
 
         jobs, result.skipped = plan_frames(poses, todo, "exr", out, resume=resume, hash_of=hash_of,
                                            is_done=is_complete)
-        sink = FrameSink(out, previews, [j.index for j in jobs], len(poses))
+        sink = FrameSink(out, previews, [j.index for j in jobs], len(poses), ordered=not cluster)
         setup = time.perf_counter() - t_setup
-        run = run_local(jobs, worker, sink, progress=progress, on_frame=on_frame, skipped=len(result.skipped))
+        run = _run(jobs, worker, sink, cluster, scheduler, workers, progress=progress, on_frame=on_frame,
+                   skipped=len(result.skipped))
     result.rendered = [j.index for j in jobs]
     result.files = run["files"]
     result.timings = run["timings"]
     result.timings["setup"] = setup
     return result
+
+
+def _run(jobs, worker, sink, cluster: bool, scheduler, workers, **kw) -> dict:
+    """:func:`~.local.run_local` with a worker, or :func:`~.cluster.run_dask` with its recipe."""
+    if not cluster or not jobs:  # nothing to send: no cluster to start
+        from .local import run_local
+
+        return run_local(jobs, worker, sink, **kw)
+    from .cluster import connect, run_dask
+
+    with connect(scheduler, workers) as client:
+        return run_dask(jobs, worker, sink, client=client, **kw)

@@ -30,9 +30,11 @@ class FrameSink:
         sequence).
     count : int
         Frames in the whole sequence.
+    ordered : bool
+        Results arrive in the order of ``frames`` (False from a cluster: in any order).
     """
 
-    def __init__(self, out, previews: bool, frames, count: int):
+    def __init__(self, out, previews: bool, frames, count: int, ordered: bool = True):
         self.out = Path(out)
         self.out.mkdir(parents=True, exist_ok=True)
         clean_stale(self.out)
@@ -40,7 +42,8 @@ class FrameSink:
         if previews:
             from ..render.preview import PreviewSink
 
-            self.previews = PreviewSink(self.out, list(frames), count)
+            # Out of order (a cluster), the MP4 and sheet are made from the PNGs at the end.
+            self.previews = PreviewSink(self.out, list(frames) if ordered else [], count)
         self.timings = {"write": [], "cpu_write": []}
 
     def write(self, result) -> Path:

@@ -9,11 +9,11 @@ processes; a :class:`~facerender.jobs.sink.FrameSink` writes them.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-__all__ = ["FrameResult", "MeshResult", "RenderWorker", "MeshWorker"]
+__all__ = ["FrameResult", "MeshResult", "RenderWorker", "MeshWorker", "RenderRecipe", "MeshRecipe"]
 
 
 @dataclass
@@ -91,3 +91,44 @@ class MeshWorker:
         t0 = time.perf_counter()
         shape = self.face.shape(job.pose)
         return MeshResult(job.index, job.name, shape, {"shape": time.perf_counter() - t0})
+
+
+@dataclass(frozen=True)
+class RenderRecipe:
+    """How to build a :class:`RenderWorker` in another process: small, picklable data.
+
+    Calling it sets Mitsuba up for ``variant`` (:func:`facerender.render.setup`), makes
+    the face from ``rig`` (its mask and AUs; the skin is tessellated there, with
+    ``density``, exactly as here) and loads the renderer. A cluster runner sends it to
+    each worker process once (:mod:`facerender.jobs.cluster`).
+    """
+
+    rig: object
+    density: int | None
+    settings: object
+    variant: str
+    script: str = ""
+
+    @classmethod
+    def of(cls, face, settings, variant: str, script: str = "") -> "RenderRecipe":
+        return cls(face.rig, face.density, replace(settings, variant=variant), variant, script)
+
+    def __call__(self) -> RenderWorker:
+        from ..face import Face
+        from ..render import setup
+
+        setup(self.variant, quiet=True)
+        return RenderWorker(Face(self.rig, self.density), self.settings, self.script)
+
+
+@dataclass(frozen=True)
+class MeshRecipe:
+    """How to build a :class:`MeshWorker` in another process (no Mitsuba)."""
+
+    rig: object
+    density: int | None
+
+    def __call__(self) -> MeshWorker:
+        from ..face import Face
+
+        return MeshWorker(Face(self.rig, self.density))

@@ -14,7 +14,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from .scene import Camera, SceneSpec, fit_camera
+from ..camera import Camera
+from .scene import SceneSpec, fit_camera
 
 __all__ = ["turn", "view_camera"]
 
