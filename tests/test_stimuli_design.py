@@ -11,7 +11,7 @@ import pytest
 from facerender.errors import InputError
 from facerender.files.rig import load_rig
 from facerender.muscles import parse_facs
-from facerender.render.views import turn, view_camera
+from facerender.render.views import turn, turned_scene
 from facerender.stimuli.catalog import cell_files, cell_row, columns, is_complete, write_sidecar
 from facerender.stimuli.design import check_design, read_design
 
@@ -141,16 +141,20 @@ class TestCatalog:
 
 
 class TestViews:
-    def test_positive_yaw_puts_the_camera_on_the_faces_left(self):
-        from facerender.render.scene import load_scene
+    def test_a_view_turns_camera_lights_and_backdrop_together(self):
+        from facerender.render.scene import fit_camera, load_scene
 
         spec = load_scene("facs")
         bounds = np.array([[-0.5, -0.3, -1.0], [0.5, 0.3, 0.3]])
-        front = view_camera(spec, bounds, 1.0, 0.0)
-        left = view_camera(spec, bounds, 1.0, 30.0)
-        assert front.origin[0] == pytest.approx(0.0, abs=1e-12) and left.origin[0] > 0.1
+        front = fit_camera(turned_scene(spec, 0.0), bounds)
+        left = fit_camera(turned_scene(spec, 30.0), bounds)
+        assert turned_scene(spec, 0.0) is spec
+        assert front.origin[0] == pytest.approx(0.0, abs=1e-12) and left.origin[0] > 0.1   # the face's left
         d0 = np.subtract(front.target, front.origin)
         d1 = np.subtract(left.target, left.origin)
         cos = d0 @ d1 / np.linalg.norm(d0) / np.linalg.norm(d1)
         assert np.degrees(np.arccos(cos)) == pytest.approx(30.0, abs=1e-9)
+        for a, b in zip(spec.data["light"], turned_scene(spec, 30.0).data["light"]):  # same angle to the camera
+            np.testing.assert_allclose(turn(a["position"], 30.0), b["position"], atol=1e-12)
+        assert spec.data["camera"]["direction"] == [0.0, 1.0, 0.0]                   # the original is untouched
         np.testing.assert_allclose(turn(turn([0.3, 1.0, 0.2], 30), -30), [0.3, 1.0, 0.2], atol=1e-15)

@@ -35,6 +35,9 @@ class FaceRenderer:
     settings : RenderSettings
     camera : Camera or (origin, target, up, fov), optional
         None frames the rest face with the scene's camera.
+    spec : SceneSpec, optional
+        A scene already read (and changed: a stimulus view turns it,
+        :func:`facerender.render.views.turned_scene`); None loads ``settings.scene``.
 
     Raises
     ------
@@ -43,7 +46,7 @@ class FaceRenderer:
         another variant than ``settings.variant``.
     """
 
-    def __init__(self, face, settings: RenderSettings, camera=None):
+    def __init__(self, face, settings: RenderSettings, camera=None, spec=None):
         import mitsuba as mi
 
         self.variant = current_variant()
@@ -53,7 +56,7 @@ class FaceRenderer:
         self._mi = mi
         self.settings = settings
         self.face = face
-        self.spec = load_scene(settings.scene)
+        self.spec = spec if spec is not None else load_scene(settings.scene)
         rest = face.shape(None)
         #: The scene's own framing of the rest face (``camera`` overrides it).
         self.default_camera = fit_camera(self.spec, rest.bounds(), settings.width / settings.height)

@@ -1,23 +1,25 @@
-"""Views of the face: the scene's own camera turned about the vertical axis (stimulus sets).
+"""Views of the face for stimulus sets: the whole look turned about the face.
 
-A yaw of ``a`` degrees turns the camera about the world's z axis through the framing
-target; positive yaws bring the camera round to the face's left (+x), so the left
-cheek shows. A scene with ``framing = "fit"`` is framed again from the turned direction
-(:func:`~facerender.render.scene.fit_camera`), so the face fills the frame from every
-view; a fixed camera turns about its target.
+A view of yaw ``a`` degrees turns the scene's camera, lights and backdrop together about
+the vertical axis through the mask's origin (x = y = 0): the face is seen from the side
+in the same light, as if it had turned its head by ``-a`` in the studio. Positive yaws
+bring the camera round to the face's left (+x), so the left cheek shows. (Turning the
+camera alone would put it behind the bundled looks' light panels, which stand beside the
+camera.) A camera with ``framing = "fit"`` frames the face again from the turned
+direction, so it fills the frame from every view.
 """
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import replace
 
 import numpy as np
 
-from ..camera import Camera
-from .scene import SceneSpec, fit_camera
+from .scene import SceneSpec
 
-__all__ = ["turn", "view_camera"]
+__all__ = ["turn", "turned_scene"]
 
 
 def turn(v, yaw: float) -> np.ndarray:
@@ -32,13 +34,21 @@ def turn(v, yaw: float) -> np.ndarray:
     return np.array([c * x - s * y, s * x + c * y, z])
 
 
-def view_camera(spec: SceneSpec, bounds: np.ndarray, aspect: float, yaw: float) -> Camera:
-    """The scene's camera for ``bounds`` ((2, 3) min, max), turned by ``yaw`` degrees."""
-    cam = dict(spec.data["camera"])
+def turned_scene(spec: SceneSpec, yaw: float) -> SceneSpec:
+    """``spec`` with its camera, lights and backdrop turned by ``yaw`` degrees about z."""
+    if float(yaw) == 0.0:
+        return spec
+    data = copy.deepcopy(spec.data)
+    cam = data["camera"]
     if cam.get("framing", "fit") == "fit":
         cam["direction"] = turn(cam["direction"], yaw).tolist()
-        return fit_camera(replace(spec, data={**spec.data, "camera": cam}), bounds, aspect)
-    base = fit_camera(spec, bounds, aspect)
-    target = np.asarray(base.target, float)
-    origin = target + turn(np.asarray(base.origin, float) - target, yaw)
-    return Camera(tuple(origin), base.target, base.up, base.fov)
+    else:
+        cam["origin"] = turn(cam["origin"], yaw).tolist()
+        cam["target"] = turn(cam["target"], yaw).tolist()
+    for light in data.get("light", []):
+        light["position"] = turn(light["position"], yaw).tolist()
+        if "target" in light:
+            light["target"] = turn(light["target"], yaw).tolist()
+    if "backdrop" in data:
+        data["backdrop"]["position"] = turn(data["backdrop"]["position"], yaw).tolist()
+    return replace(spec, data=data)

@@ -4,7 +4,8 @@ A still cell is one job; a clip cell is one job a frame of its timeline (the cel
 expression with the design's envelope, :func:`facerender.timing.pose_events`, compiled
 like any timeline). Jobs run through the job layer (:func:`facerender.jobs.local.run_local`
 or :func:`facerender.jobs.cluster.run_dask`) with one :class:`StimulusWorker` a process,
-which keeps a renderer per (facial type, scene) and turns the camera per view. The
+which keeps a renderer per (facial type, scene, view: the look turned about the face,
+:func:`facerender.render.views.turned_scene`). The
 :class:`StimulusSink` writes each image (EXR, PNG) as it comes, a clip's MP4 when its last
 frame is in, each cell's sidecar last, and ``stimuli.csv`` at the end.
 """
@@ -48,36 +49,41 @@ def identity_rig(rig, identity: Identity):
 
 
 class StimulusWorker:
-    """Renders :class:`ImageJob` s: a renderer per (facial type, scene), built on first use.
-
-    Mitsuba must be set up in this process (:class:`StimulusRecipe` does it).
-    """
+    """Renders :class:`ImageJob` s: a face per facial type, a renderer per (facial type,
+    scene, view), each built on first use. Mitsuba must be set up in this process
+    (:class:`StimulusRecipe` does it)."""
 
     def __init__(self, rig_path, settings):
-        from ..muscles import load_rig
+        from ..files.rig import load_rig
 
         self.rig = load_rig(rig_path)
         self.settings = settings
+        self._faces: dict = {}
         self._renderers: dict = {}
 
-    def renderer(self, identity: Identity, scene: str):
-        key = (identity, scene)
-        if key not in self._renderers:
+    def face(self, identity: Identity):
+        if identity not in self._faces:
             from ..face import Face
-            from ..render.renderer import FaceRenderer
 
-            face = Face(identity_rig(self.rig, identity), self.settings.density)
-            r = FaceRenderer(face, replace(self.settings, scene=scene))
-            self._renderers[key] = (r, face.shape(None).bounds())
+            self._faces[identity] = Face(identity_rig(self.rig, identity), self.settings.density)
+        return self._faces[identity]
+
+    def renderer(self, identity: Identity, scene: str, yaw: float):
+        key = (identity, scene, float(yaw))
+        if key not in self._renderers:
+            from ..render.renderer import FaceRenderer
+            from ..render.scene import load_scene
+            from ..render.views import turned_scene
+
+            self._renderers[key] = FaceRenderer(self.face(identity), replace(self.settings, scene=scene),
+                                                spec=turned_scene(load_scene(scene), yaw))
         return self._renderers[key]
 
     def __call__(self, job: ImageJob):
         from ..jobs.workers import FrameResult
-        from ..render.views import view_camera
 
         t0 = time.perf_counter()
-        r, bounds = self.renderer(job.identity, job.scene)
-        r.set_camera(view_camera(r.spec, bounds, self.settings.width / self.settings.height, job.yaw))
+        r = self.renderer(job.identity, job.scene, job.yaw)
         t1 = time.perf_counter()
         rgba, layers, _ = r.render_pose(job.pose)
         attrs = r.header(job.pose)
@@ -257,7 +263,7 @@ def render_design(design_path, out, *, scheduler: str | None = None, workers: in
     variant : str, optional
         The Mitsuba variant (default: llvm_ad_rgb, else scalar_rgb).
     """
-    from ..muscles import load_rig
+    from ..files.rig import load_rig
     from ..render.settings import RenderSettings
 
     design = read_design(design_path)
@@ -265,9 +271,9 @@ def render_design(design_path, out, *, scheduler: str | None = None, workers: in
     out = Path(out)
     settings = RenderSettings(width=design.res[0], height=design.res[1], spp=design.spp, seed=design.seed,
                               rfilter="box", density=design.density)
-    from ..render.variant import choose_variant
+    from ..render import setup
 
-    variant, _ = choose_variant(variant)
+    variant = setup(variant)  # here too: the hashes name it, and a local run renders with it
     jobs, plans, rows, done = plan_design(design, rig, out, settings, variant)
     sink = StimulusSink(out, plans, rows, columns(rig), design.clip.fps)
     recipe = StimulusRecipe(design.rig, settings, variant)
