@@ -170,3 +170,13 @@ def test_ctrl_c_cancels_cleanly(tmp_path):
         assert rgba.shape == (40, 40, 4) and np.isfinite(rgba).all() and "settingsHash" in header
     gone, alive = psutil.wait_procs(workers, timeout=30)
     assert not alive, "worker processes outlived the command"
+
+
+def test_regress_on_a_cluster_matches_the_goldens(tmp_path):
+    with LocalDaskCluster(tmp_path / "cluster", workers=2) as cluster:
+        run = subprocess.run([*FACERENDER, "regress", "--case", "au1", "--case", "demo-f35", "--out", str(tmp_path),
+                              "--scheduler", cluster.address], capture_output=True, text=True, timeout=RUN_TIMEOUT,
+                             cwd=data_dir().parent)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "all 2 case(s) match their goldens" in run.stdout
+    assert run.stdout.count("FLIP 0.00000") == 2  # as close to the goldens as a local run

@@ -24,12 +24,17 @@ def add_arguments(p):
                    help="where a failing case leaves its render, golden and heat maps (default out/regress)")
     p.add_argument("--case", action="append", metavar="NAME", help="run only this case (repeatable)")
     p.add_argument("--variant", metavar="NAME", help="Mitsuba variant (default llvm_ad_rgb, else scalar_rgb)")
+    from .cluster_options import add_cluster_arguments
+
+    add_cluster_arguments(p)
 
 
 def run(args) -> int:
     from ..lookdev.manifest import Manifest, read_manifest
     from ..lookdev.regress import run_manifest
-    from ..lookdev.stills import StillRenderer, read_rgba
+    from ..lookdev.batch import render_cases
+    from ..lookdev.stills import read_rgba
+    from .cluster_options import cluster_from_args
 
     path = args.manifest
     if path == DEFAULT_MANIFEST and not path.exists():
@@ -46,10 +51,10 @@ def run(args) -> int:
                              f"{', '.join(c.name for c in manifest.cases)}", manifest.path)
         manifest = Manifest(manifest.path, manifest.goldens, tuple(c for c in manifest.cases if c.name in args.case))
 
+    scheduler, workers = cluster_from_args(args)
     from ..render import setup
 
     variant = setup(args.variant)
-    stills = StillRenderer.shared(variant)
     n = len(manifest.cases)
     done = []
 
@@ -59,10 +64,11 @@ def run(args) -> int:
 
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="facerender-regress-") as work:
-        outcomes = run_manifest(
-            manifest, variant,
-            render=lambda case, exr: stills.render_case(case, exr, manifest.path),
-            read=read_rgba, work_dir=Path(work), update=args.update, out_dir=args.out, report=report)
+        # Every case through the job layer (here, or on the cluster), then judged in order.
+        renders = render_cases(manifest, variant, Path(work), scheduler=scheduler, workers=workers)
+        outcomes = run_manifest(manifest, variant, render=lambda case, exr: read_rgba(renders[case.name]),
+                                read=read_rgba, work_dir=Path(work), update=args.update, out_dir=args.out,
+                                report=report)
     seconds = time.perf_counter() - t0
     if args.update:
         print(f"updated {len(outcomes)} golden(s) for {variant} in {manifest.goldens / variant} ({seconds:.1f} s)")
