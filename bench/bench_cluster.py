@@ -11,7 +11,11 @@ data/scripts/demo.scr, on this machine:
   (320x320 RGBA float32, 1.6 MB) without rendering, through a one-worker cluster, per
   frame, against a preview frame's render time in one process. Target: under 5 %.
 
-Environment: ``BENCH_CLUSTER_FRAMES`` (default 24), ``BENCH_CLUSTER_NOOP`` (default 200).
+The machine is shared: each configuration runs ``BENCH_CLUSTER_ROUNDS`` times, the three
+alternating, and the best round of each is reported (a neighbour's load hits all alike).
+
+Environment: ``BENCH_CLUSTER_FRAMES`` (default 16), ``BENCH_CLUSTER_ROUNDS`` (default 2),
+``BENCH_CLUSTER_NOOP`` (default 200).
 """
 
 import os
@@ -100,7 +104,8 @@ def main():
     from facerender.render import setup
     from facerender.render.settings import PRESETS
 
-    n = int(os.environ.get("BENCH_CLUSTER_FRAMES", "24"))
+    n = int(os.environ.get("BENCH_CLUSTER_FRAMES", "16"))
+    rounds = int(os.environ.get("BENCH_CLUSTER_ROUNDS", "2"))
     n_noop = int(os.environ.get("BENCH_CLUSTER_NOOP", "200"))
     variant = setup(quiet=True)
     face = Face(load_rig(), PRESETS["preview"]["density"])
@@ -108,18 +113,22 @@ def main():
     poses = poses[10:] + poses[:10]  # start where the face moves
     load = os.getloadavg()[0]
     print(f"cluster: preview preset ({RES}x{RES}, {PRESETS['preview']['spp']} spp, box, "
-          f"{PRESETS['preview']['density']} vertices, studio), {variant}, {os.cpu_count()} CPUs, {n} frames")
-    rows = {}
-    for label, workers in (("one process", None), ("--workers 1", 1), ("--workers 2", 2)):
-        rows[label] = _render(face, poses, n, workers)
-        e2e, steady, wall = rows[label]
+          f"{PRESETS['preview']['density']} vertices, studio), {variant}, {os.cpu_count()} CPUs, {n} frames, "
+          f"best of {rounds} rounds")
+    configs = (("one process", None), ("--workers 1", 1), ("--workers 2", 2))
+    runs = {label: [] for label, _ in configs}
+    for r in range(rounds):
+        for label, workers in configs if r % 2 == 0 else configs[::-1]:
+            runs[label].append(_render(face, poses, n, workers))
+    rows = {label: (max(x[0] for x in v), max(x[1] for x in v), min(x[2] for x in v)) for label, v in runs.items()}
+    for label, (e2e, steady, wall) in rows.items():
         print(f"  {label:12s} {e2e:5.2f} frames/s end to end ({wall:5.1f} s), {steady:5.2f} frames/s steady")
     base = rows["one process"][1]
     for label in ("--workers 1", "--workers 2"):
         print(f"  {label}: x{rows[label][0] / rows['one process'][0]:.2f} end to end, "
               f"x{rows[label][1] / base:.2f} steady against one process")
     frame = 1.0 / base
-    per = _noop_overhead(n_noop)
+    per = min(_noop_overhead(n_noop) for _ in range(rounds))
     print(f"  scheduling overhead per frame (no-render jobs returning a {RES}x{RES} RGBA, one worker, {n_noop} "
           f"jobs): {1e3 * per:.1f} ms = {100 * per / frame:.1f} % of a preview frame ({frame:.3f} s; target < 5 %)")
     print(f"  load average at start {load:.1f}, at end {os.getloadavg()[0]:.1f} (a shared machine inflates wall times)")

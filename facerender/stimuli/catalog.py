@@ -22,6 +22,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..atomic import write_text
 from .design import Cell
 
 __all__ = ["CellFiles", "cell_files", "columns", "cell_row", "is_complete", "write_sidecar", "write_csv"]
@@ -77,19 +78,13 @@ def cell_row(cell: Cell, pose: dict, rig, seed: int, settings_hash: str, frames:
     return row
 
 
-def _write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.partial")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
-
-
 def write_sidecar(out: Path, cell: Cell, row: dict, extra: dict) -> Path:
     """``NAME.json``: the row, the cell's zipper lengths, conformation and render settings."""
     path = Path(out) / cell_files(cell).sidecar
     doc = dict(row)
     doc.update(extra)
     doc["conformation"] = cell.identity.factors()
-    _write_text(path, json.dumps(doc, indent=1, sort_keys=True, default=str) + "\n")
+    write_text(path, json.dumps(doc, indent=1, sort_keys=True, default=str) + "\n")
     return path
 
 
@@ -119,5 +114,5 @@ def write_csv(out: Path, rows: list[dict], cols: list[str]) -> Path:
     for r in rows:
         w.writerow({k: r.get(k, "") for k in cols})
     path = Path(out) / "stimuli.csv"
-    _write_text(path, buf.getvalue())
+    write_text(path, buf.getvalue())
     return path

@@ -138,8 +138,8 @@ class StimulusSink:
                 self._close(p)
 
     def write(self, result) -> Path:
+        from ..color import write_png
         from ..render.exr import write_exr
-        from ..render.preview import write_png
 
         t = time.perf_counter()
         path = self.out / result.name
