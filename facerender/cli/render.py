@@ -11,7 +11,11 @@ HELP = "render a .scr script (or a .toml FACS timeline) to EXR frames (or OBJ/PL
 
 
 def add_arguments(p):
-    p.add_argument("script", type=Path, metavar="SCRIPT", help="the .scr script, or a .toml timeline (docs/timing.md)")
+    from .import_au import add_track_arguments
+
+    p.add_argument("script", type=Path, metavar="SCRIPT",
+                   help="the .scr script, a .toml FACS timeline (docs/timing.md), or an OpenFace 2.x / py-feat "
+                        "AU track (.csv)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder (created)")
     p.add_argument("--format", choices=("exr", "obj", "ply"), default="exr",
                    help="exr frames (default), or one obj/ply mesh a frame")
@@ -32,6 +36,7 @@ def add_arguments(p):
     p.add_argument("--variant", metavar="NAME", help="Mitsuba variant (default llvm_ad_rgb, else scalar_rgb)")
     p.add_argument("--no-preview", action="store_true", help="no PNGs, contact sheet or MP4")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_track_arguments(p)
     from .cluster_options import add_cluster_arguments
 
     add_cluster_arguments(p)
@@ -69,24 +74,11 @@ def settings_from_args(args):
     return RenderSettings(scene=scene, **base)
 
 
-def read_any_script(path: Path, rig):
-    """(Script, its text for the headers and --resume hash) of a .scr, or of a .toml
-    timeline compiled to one (:func:`facerender.timing.compile_timeline`)."""
-    from ..files.scr import format_script, read_script
-
-    if path.suffix.lower() == ".toml":
-        from ..files.timeline import read_timeline
-        from ..timing import compile_timeline
-
-        script = compile_timeline(read_timeline(path), rig)
-        return script, format_script(script)
-    return read_script(path, rig), path.read_text(encoding="utf-8", errors="replace")
-
-
 def run(args) -> int:
     from ..jobs.render import render_frames
     from ..motion import Timeline
     from .cluster_options import cluster_from_args
+    from .import_au import script_from_args
     from .options import load_face, parse_frames
 
     if not args.script.is_file():
@@ -100,12 +92,13 @@ def run(args) -> int:
 
         setup(settings.variant)  # an unusable --variant fails before the rig is read
     face = load_face(args.rig, settings.density)
-    script, script_text = read_any_script(args.script, face.rig)
-    timeline = Timeline(script, face.rig)
+    timeline = Timeline(script_from_args(args.script, face.rig, args), face.rig)
     frames = parse_frames(args.frames, len(timeline))
     result = render_frames(face, timeline, args.out, settings=settings, frames=frames, fmt=args.format,
                            resume=args.resume, previews=not args.no_preview, progress=not args.quiet,
-                           script=str(args.script), script_text=script_text, scheduler=scheduler, workers=workers)
+                           script=str(args.script),
+                           script_text=args.script.read_text(encoding="utf-8", errors="replace"),
+                           scheduler=scheduler, workers=workers)
     what = "meshes" if args.format != "exr" else "frames"
     skipped = f", {len(result.skipped)} already complete" if result.skipped else ""
     print(f"facerender render: {len(result.rendered)} {what} written to {args.out}{skipped}", file=sys.stderr)
