@@ -17,8 +17,10 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from ..files.scr import write_script
     from ..files.rig import load_rig
+    from ..files.scr import write_script
+    from ..files.timeline import read_timeline
+    from ..timing import compile_timeline
 
     if args.out.suffix.lower() != ".scr":
         raise InputError(f"--out: expected a .scr file name, got {args.out.name!r}")
