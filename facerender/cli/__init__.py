@@ -16,6 +16,7 @@ import os
 import sys
 
 from ..errors import InputError
+from ..jobs.cluster import ClusterError
 
 __all__ = ["main", "COMMANDS"]
 
@@ -82,6 +83,9 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:
         say(exc)
         return 2
+    except ClusterError as exc:  # a Dask cluster that cannot go on: one line, not a traceback
+        print(f"facerender {args.command}: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         say("interrupted")
         return 130

@@ -48,6 +48,8 @@ class FrameSink:
         sequence).
     count : int
         Frames in the whole sequence.
+    ordered : bool
+        Results arrive in the order of ``frames`` (False from a cluster: in any order).
     skipped : sequence of int
         Frames already complete (``--resume``): a missing preview of one is made from its
         EXR now.
@@ -55,7 +57,8 @@ class FrameSink:
         The folder's lock, when the caller opened it (:func:`open_folder`) before planning.
     """
 
-    def __init__(self, out, previews: bool, frames, count: int, skipped=(), lock: FolderLock | None = None):
+    def __init__(self, out, previews: bool, frames, count: int, ordered: bool = True, skipped=(),
+                 lock: FolderLock | None = None):
         self.out, self.lock = (Path(out), lock) if lock is not None else open_folder(out)
         self.previews = None
         self.remade: list[int] = []
@@ -64,7 +67,8 @@ class FrameSink:
             if previews:
                 from ..render.preview import PreviewSink
 
-                self.previews = PreviewSink(self.out, list(frames), count)
+                # Out of order (a cluster), the MP4 and sheet are made from the PNGs at the end.
+                self.previews = PreviewSink(self.out, list(frames) if ordered else [], count)
                 self.remade = self.previews.remake_missing(skipped)
         except BaseException:
             self.lock.release()
