@@ -65,6 +65,10 @@ def atomic_path(path: str | Path, mkdir: bool = True):
     try:
         yield tmp
         os.replace(tmp, path)
+    except OSError as exc:  # a full disk: say which file could not be written
+        if exc.filename is None or str(exc.filename) == str(tmp):
+            exc.filename = str(path)
+        raise
     finally:
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()

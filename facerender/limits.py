@@ -29,6 +29,8 @@ MIN_DIRECTION            1e-6         the length of a muscle direction (or any d
 MAX_REACH                100          how far one zipper can move one control point
 MAX_GEOMETRY             1000         any vertex, control point or sphere that is output
 MAX_FRAMES               10^7         frames of one script or timeline (116 h at 24 fps)
+MAX_TRACK_FRAMES         10^6         frames an AU track is resampled to (9 h at 30 fps)
+MAX_FPS                  1000         frames a second
 MAX_SPP                  65536        samples per pixel
 MAX_INPUT_BYTES          64 MiB       an input file (AU track CSVs: 1 GiB)
 =======================  ===========  ==================================================
@@ -47,7 +49,7 @@ import numpy as np
 from .errors import InputError
 
 __all__ = ["MAX_COORDINATE", "MAX_MOBILITY", "MIN_DIRECTION", "MAX_REACH", "MAX_GEOMETRY", "MAX_FRAMES",
-           "MAX_SPP", "MAX_INPUT_BYTES", "MAX_CSV_BYTES", "MAX_COUNT", "check_finite", "bad_values"]
+           "MAX_TRACK_FRAMES", "MAX_FPS", "MAX_SPP", "MAX_INPUT_BYTES", "MAX_CSV_BYTES", "MAX_COUNT", "check_finite", "bad_values"]
 
 #: Any position or vector component a file gives, mask units (|x| <= this).
 MAX_COORDINATE = 100.0
@@ -61,6 +63,10 @@ MAX_REACH = 100.0
 MAX_GEOMETRY = 1000.0
 #: Frames in one script or timeline (frame 0 included).
 MAX_FRAMES = 10_000_000
+#: Frames an AU track (CSV) is resampled to: each is a pose in memory (9 h at 30 fps).
+MAX_TRACK_FRAMES = 1_000_000
+#: Frames a second of a timeline, a track or a clip.
+MAX_FPS = 1000.0
 #: Samples per pixel of any render.
 MAX_SPP = 65536
 #: The largest input file read (thesis files, TOML, JSON).

@@ -96,7 +96,7 @@ class TestBadDesigns:
         ("[factors]\naus = [1]\nviews = [120]\n", 3, "yaw must be in [-90, 90]"),
         ("[factors]\naus = [1]\nidentities = ['x']\n", 3, "no [identity.x] table"),
         ("[factors]\naus = [1]\n[identity.x]\nnose_length = 3\n", 4, "nose_length: expected a number in [0.8, 1.25]"),
-        ("spp = 0\n[factors]\naus = [1]\n", 1, "spp: expected an integer >= 1"),
+        ("spp = 0\n[factors]\naus = [1]\n", 1, "spp: expected an integer in [1, 65536]"),
         ("[factors]\nfacs = ['1++2']\n", 2, "expected [L|R]<AU number>[A-E]"),
         ("[factors]\nintensities = ['A']\n", 1, "expected aus, facs and/or emotions"),
     ])

@@ -90,6 +90,9 @@ def run(args) -> int:
     requests = requests_from_args(args)
     if args.out.suffix.lower() not in _SHEET_SUFFIXES:
         raise InputError(f"--out {args.out.name!r}: the sheet is a picture; end it in .png (or {', '.join(_SHEET_SUFFIXES[1:])})")
+    from ..atomic import output_file
+
+    output_file(args.out)
     res = parse_res(args.res)
     if args.spp < 1:
         raise InputError(f"--spp must be at least 1, got {args.spp}")

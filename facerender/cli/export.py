@@ -42,6 +42,9 @@ def _format(args) -> str:
         raise InputError(f"--out must end in .usda, .usdc, .usdz, .gltf or .glb, got {args.out.name!r}")
     if args.format and args.format != _FORMATS[suffix]:
         raise InputError(f"--format {args.format} does not match --out {args.out.name!r} ({_FORMATS[suffix]})")
+    from ..atomic import output_file
+
+    output_file(args.out)
     return _FORMATS[suffix]
 
 

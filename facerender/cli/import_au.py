@@ -66,6 +66,9 @@ def run(args) -> int:
         raise InputError(f"expected a .csv file, got {args.csv.name!r}")
     if args.out.suffix.lower() != ".scr":
         raise InputError(f"--out must end in .scr, got {args.out.name!r}")
+    from ..atomic import output_file
+
+    output_file(args.out)
     if args.rig is not None and not args.rig.is_file():
         raise InputError("rig name file not found", args.rig)
     script = script_from_args(args.csv, load_rig(args.rig), args)

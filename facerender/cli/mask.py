@@ -31,6 +31,9 @@ def run(args) -> int:
 
     if args.out.suffix.lower() != ".spl":
         raise InputError(f"--out must name a .spl file, got {args.out}")
+    from ..atomic import output_file
+
+    output_file(args.out)
     for f in fields(Conformation):
         lo, hi = RANGES[f.name]
         value = getattr(args, f.name)

@@ -103,5 +103,8 @@ def run(args) -> int:
                            scheduler=scheduler, workers=workers)
     what = "meshes" if args.format != "exr" else "frames"
     skipped = f", {len(result.skipped)} already complete" if result.skipped else ""
+    remade = len(result.remade_previews)
+    if remade:
+        skipped += f" ({remade} preview{'s' if remade > 1 else ''} made again from {'their EXRs' if remade > 1 else 'its EXR'})"
     print(f"facerender render: {len(result.rendered)} {what} written to {args.out}{skipped}", file=sys.stderr)
     return 0

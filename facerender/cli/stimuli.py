@@ -22,6 +22,9 @@ def run(args) -> int:
     from ..stimuli.run import render_design
     from .cluster_options import cluster_from_args
 
+    from ..atomic import output_folder
+
+    output_folder(args.out)
     scheduler, workers = cluster_from_args(args)
     result = render_design(args.design, args.out, scheduler=scheduler, workers=workers, variant=args.variant,
                            progress=not args.quiet)

@@ -24,6 +24,9 @@ def run(args) -> int:
 
     if args.out.suffix.lower() != ".scr":
         raise InputError(f"--out: expected a .scr file name, got {args.out.name!r}")
+    from ..atomic import output_file
+
+    output_file(args.out)
     if args.rig is not None and not args.rig.is_file():
         raise InputError("rig name file not found", args.rig)
     script = compile_timeline(read_timeline(args.timeline), load_rig(args.rig))

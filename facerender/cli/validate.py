@@ -1,31 +1,68 @@
-"""``facerender validate FILE...``: read a thesis file with the loader's own checks.
+"""``facerender validate FILE...``: read any input file with the loader's own checks.
 
 Each file goes through exactly the reader every command uses, so "ok" means every
 command accepts it: a .spl is read with its trimming curves checked (the skin's
-:func:`~facerender.skin.trim.check_trims`), a .file loads the whole rig, and a .scr is
-checked against the rig it would play on (``--rig``, default the bundled one).
+:func:`~facerender.skin.trim.check_trims`), a .file loads the whole rig, and a .scr, a
+timeline or an AU track is checked against the rig it would play on (``--rig``, default
+the bundled one). A .toml is a scene (it has ``[camera]``), a FACS timeline (``fps``,
+``[[event]]``) or a stimulus design (``[factors]``, checked against its rig).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import InputError, shorten
 
-HELP = "check .spl, .au, .mus, .file and .scr files with the loaders' own checks; print FILE:LINE: what was expected"
+HELP = ("check .spl, .au, .mus, .file, .scr, .toml (scene, timeline, design) and .csv (AU track) files with "
+        "the loaders' own checks; print FILE:LINE: what was expected")
 
-SUFFIXES = (".spl", ".au", ".mus", ".file", ".scr")
+SUFFIXES = (".spl", ".au", ".mus", ".file", ".scr", ".toml", ".csv")
 
 
 def add_arguments(p):
     p.add_argument("files", nargs="+", type=Path, metavar="FILE")
     p.add_argument("--rig", type=Path, metavar="NAMEFILE",
-                   help="the rig a .scr is checked against (default: the bundled rig)")
+                   help="the rig a .scr, timeline or AU track is checked against (default: the bundled rig)")
+    p.add_argument("--source-fps", type=float, default=None, metavar="F",
+                   help="a py-feat AU track's video frame rate (as render and import-au take it)")
 
 
-def read_any(path: Path, rig_path: Path | None = None):
+def _read_toml(path: Path, rig_path: Path | None):
+    from ..files.tomlfile import TomlFile
+
+    data = TomlFile(path, "TOML file").data
+    if "camera" in data:
+        from ..render.scene import load_scene
+
+        return load_scene(path)
+    if "factors" in data:
+        from ..files.rig import load_rig
+        from ..stimuli.design import check_design, read_design
+
+        design = read_design(path)
+        check_design(design, load_rig(design.rig or rig_path))
+        return design
+    if "fps" in data or "event" in data:
+        from ..files.rig import load_rig
+        from ..files.timeline import read_timeline
+        from ..timing import compile_timeline
+
+        return compile_timeline(read_timeline(path), load_rig(rig_path))
+    raise InputError("expected a scene ([camera]), a FACS timeline (fps, [[event]]) or a stimulus design "
+                     "([factors])", path, 1)
+
+
+def read_any(path: Path, rig_path: Path | None = None, source_fps: float | None = None):
     """Read ``path`` with the reader its suffix names; InputError if it is unknown or bad."""
     suffix = path.suffix.lower()
+    if suffix == ".toml":
+        return _read_toml(path, rig_path)
+    if suffix == ".csv":
+        from ..exchange.au_tracks import DEFAULT_FPS, DEFAULT_MIN_CONFIDENCE, script_from_csv
+        from ..files.rig import load_rig
+
+        return script_from_csv(path, load_rig(rig_path), DEFAULT_FPS, DEFAULT_MIN_CONFIDENCE, source_fps)[0]
     if suffix == ".spl":
         from ..files.spl import read_spl
 
@@ -47,11 +84,11 @@ def read_any(path: Path, rig_path: Path | None = None):
         from ..files.scr import read_script
 
         return read_script(path, load_rig(rig_path))
-    raise InputError(f"unknown file type {path.suffix!r}; expected one of {', '.join(SUFFIXES)}", path)
+    raise InputError(f"unknown file type {shorten(path.suffix)}; expected one of {', '.join(SUFFIXES)}", path)
 
 
 def run(args) -> int:
     for path in args.files:
-        read_any(path, args.rig)
+        read_any(path, args.rig, args.source_fps)
         print(f"{path}: ok")
     return 0

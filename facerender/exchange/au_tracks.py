@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..limits import MAX_FPS, MAX_TRACK_FRAMES
 from ..files.aucsv import MAX_INTENSITY, AUTrack, read_au_csv
 from ..motion import Script, script_from_keyframes
 from ..muscles.facs import INTENSITY
@@ -86,8 +87,8 @@ def track_poses(track: AUTrack, rig, fps: float = DEFAULT_FPS,
     InputError
         A bad ``fps`` or ``min_confidence``, or no row left to use.
     """
-    if not (fps > 0 and math.isfinite(fps)):
-        raise InputError(f"--fps must be a positive number, got {fps}")
+    if not (0 < fps <= MAX_FPS):
+        raise InputError(f"--fps must be a number in (0, {MAX_FPS:g}], got {fps}")
     if not 0.0 <= min_confidence <= 1.0:
         raise InputError(f"--min-confidence must be in [0, 1], got {min_confidence}")
     keep = track.success & (track.confidence >= min_confidence)
@@ -97,7 +98,12 @@ def track_poses(track: AUTrack, rig, fps: float = DEFAULT_FPS,
     mapped = tuple(n for n in track.intensities if n in by_number)
     unmapped = tuple(n for n in track.intensities if n not in by_number)
     t0 = float(track.times[0])
-    n_frames = int(math.floor((float(track.times[-1]) - t0) * fps + 1e-9)) + 1
+    span = float(track.times[-1]) - t0
+    if span * fps >= MAX_TRACK_FRAMES:
+        raise InputError(f"the track spans {span:g} s: {span * fps:.3g} frames at {fps:g} fps; a track makes at most "
+                         f"{MAX_TRACK_FRAMES} (facerender.limits.MAX_TRACK_FRAMES)", track.source,
+                         int(track.lines[-1]))
+    n_frames = int(math.floor(span * fps + 1e-9)) + 1
     t = t0 + np.arange(n_frames) / fps
     poses = [rig.rest_pose()]
     tracks = {}

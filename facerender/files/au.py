@@ -149,7 +149,7 @@ def _check_reach(tok: Tokens, where: str, affectors, lines) -> None:
             share, a = max(parts)
             aff = affectors[a]
             files = ", ".join(shorten(f) for f, m in zip(aff.files, aff.muscles) if rc in m.points)
-            raise tok.error(f"the {where} zipper can move control point {rc} by {number_text(total)} mask units; "
+            raise tok.error(f"the {where} zipper can move control point {rc} by {total:.6g} mask units; "
                             f"at most {MAX_REACH:g} (lmax - lmin times the mobility of {files})", lines[a])
 
 

@@ -39,9 +39,9 @@ import numpy as np
 
 from ..atomic import write_text
 from ..limits import MAX_COORDINATE
-from ..skin.patch import EyeGlobe, SplinePatch, TrimCurve
+from ..skin.patch import MIN_EXTENT, EyeGlobe, SplinePatch, TrimCurve, net_extent
 from ..skin.trim import check_trims
-from .tokens import Tokens, format_float
+from .tokens import Tokens, format_float, number_text
 
 __all__ = ["MAGIC", "read_spl", "write_spl", "format_spl"]
 
@@ -91,7 +91,7 @@ def read_spl(path: str | Path) -> SplinePatch:
     u_knots = _knots(tok, "uknots", cols)
     v_knots = _knots(tok, "vknots", rows)
 
-    _keyword(tok, "points")
+    points_line = _keyword(tok, "points")
     P = np.zeros((rows, cols, 3))
     for r in range(rows):
         for c in range(cols):
@@ -103,6 +103,10 @@ def read_spl(path: str | Path) -> SplinePatch:
                 raise tok.error(f"expected control point ({r}, {c}) next (row-major order), got ({rr}, {cc})", line)
             P[r, c] = tok.vector(f"control point ({r}, {c})")
 
+    width, height = net_extent(P)
+    if not (width >= MIN_EXTENT and height >= MIN_EXTENT):
+        raise tok.error(f"the control points span {number_text(width)} x {number_text(height)} mask units (mean "
+                        f"row and column lengths); a mask spans at least {MIN_EXTENT:g} each way", points_line)
     _keyword(tok, "ties")
     ties = []
     for _ in range(tok.int("the number of ties", 0, rows * cols)):

@@ -30,7 +30,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import InputError
-from ..timing import BLINK, BLINK_AU, POSED, AUEvent, EventTimeline, Phases
+from ..limits import MAX_FPS, MAX_FRAMES
+from ..timing import BLINK, BLINK_AU, POSED, AUEvent, EventTimeline, Phases, timeline_frames
+from .tokens import number_text
 from .tomlfile import TomlFile
 
 __all__ = ["read_timeline", "parse_au_name", "parse_intensity"]
@@ -84,7 +86,7 @@ def read_timeline(path: str | Path) -> EventTimeline:
     f = TomlFile(path, "timeline")
     data = f.data
     f.check_keys(data, _TOP, "timeline", None)
-    fps = f.number(data, "fps", None, 0, 1000, open_lo=True)
+    fps = f.number(data, "fps", None, 0, MAX_FPS, open_lo=True)
     duration = f.number(data, "duration", None, 0, 1e6, open_lo=True) if "duration" in data else None
     dtable = data.get("defaults", {})
     dline = f.table_line("defaults")
@@ -135,4 +137,12 @@ def read_timeline(path: str | Path) -> EventTimeline:
             raise f.error(exc.message, line) from None
     if not events and duration is None:
         raise f.error("no events; expected [[event]] tables (or a duration for a still sequence)")
-    return EventTimeline(fps, tuple(events), duration, f.path)
+    timeline = EventTimeline(fps, tuple(events), duration, f.path)
+    frames = timeline_frames(timeline)
+    if frames > MAX_FRAMES:
+        last = max(events, key=lambda e: e.end, default=None)
+        line = f.key_line("duration") if duration is not None and (last is None or duration >= last.end) else (
+            last.line if last is not None else None)
+        raise f.error(f"the timeline lasts {frames} frames at {number_text(fps)} fps; a script has at most "
+                      f"{MAX_FRAMES} (facerender.limits.MAX_FRAMES)", line or f.key_line("fps"))
+    return timeline

@@ -53,6 +53,10 @@ class TomlFile:
                              int(m.group(1)) if m else 1) from None
         except RecursionError:  # arrays nested thousands deep
             raise InputError("not valid TOML: nested too deeply", self.path, 1) from None
+        except ValueError:  # an integer of more than 4300 digits (Python's int() limit)
+            long = re.compile(r"\d{4300}")
+            line = next((i + 1 for i, s in enumerate(split_lines(self.text)) if long.search(s)), 1)
+            raise InputError("not valid TOML: a number too long to read (over 4300 digits)", self.path, line) from None
         self._lines = split_lines(self.text)
 
     def error(self, message: str, line: int | None = None) -> InputError:

@@ -22,7 +22,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["TrimCurve", "EyeGlobe", "SplinePatch"]
+__all__ = ["TrimCurve", "EyeGlobe", "SplinePatch", "net_extent", "MIN_EXTENT"]
+
+#: The least a mask's control net may span across and down (mean polyline lengths, mask
+#: units): a net collapsed to a point or a line has no surface to tessellate.
+MIN_EXTENT = 1e-3
 
 
 @dataclass(frozen=True)
@@ -95,6 +99,20 @@ class SplinePatch:
         from dataclasses import replace
 
         return replace(self, control_points=enforce_ties(control_points, self.ties))
+
+
+def net_extent(control_points) -> tuple[float, float]:
+    """(width, height): the mean length of the control net's rows (across the columns)
+    and of its columns (down the rows), mask units; the tessellation's aspect.
+
+    >>> P = np.zeros((4, 5, 3)); P[..., 0] = np.arange(5); P[..., 2] = -np.arange(4)[:, None]
+    >>> net_extent(P)
+    (4.0, 3.0)
+    """
+    P = np.asarray(control_points, dtype=np.float64)
+    width = float(np.linalg.norm(np.diff(P, axis=1), axis=2).sum(axis=1).mean())
+    height = float(np.linalg.norm(np.diff(P, axis=0), axis=2).sum(axis=0).mean())
+    return width, height
 
 
 def tie_roots(ties, shape) -> np.ndarray:

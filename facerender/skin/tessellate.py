@@ -28,7 +28,7 @@ import triangle
 from threadpoolctl import ThreadpoolController
 
 from .bspline import DEGREE, basis_functions, basis_matrix
-from .patch import SplinePatch
+from .patch import MIN_EXTENT, SplinePatch, net_extent
 from .trim import check_trims, point_in_polygon, sample_curve
 
 __all__ = ["DEFAULT_DENSITY", "MIN_DENSITY", "MAX_DENSITY", "SkinMesh", "surface_basis", "tessellate",
@@ -243,9 +243,12 @@ def check_density(density, what: str = "density") -> int:
 
 def _lattice_size(density: int, patch: SplinePatch) -> tuple[int, int]:
     # Aspect from the rest mask's extent, so lattice steps are about square on the face.
-    P = patch.control_points
-    width = np.linalg.norm(np.diff(P, axis=1), axis=2).sum(axis=1).mean()
-    height = np.linalg.norm(np.diff(P, axis=0), axis=2).sum(axis=0).mean()
+    from ..errors import InputError
+
+    width, height = net_extent(patch.control_points)
+    if not (width >= MIN_EXTENT and height >= MIN_EXTENT):
+        raise InputError(f"the mask's control net spans {width:.3g} x {height:.3g} mask units; a surface needs "
+                         f"at least {MIN_EXTENT:g} each way")
     aspect = width / height
     nv = int(round(np.sqrt(density / aspect)))
     nu = int(round(density / nv))

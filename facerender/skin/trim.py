@@ -147,6 +147,9 @@ def check_trims(holes) -> None:
     for a in range(len(polys)):
         for b in range(a + 1, len(polys)):
             (ha, ca), (hb, cb) = polys[a], polys[b]
+            if np.any(ca.min(axis=0) - cb.max(axis=0) > TRIM_MIN_GAP) or \
+                    np.any(cb.min(axis=0) - ca.max(axis=0) > TRIM_MIN_GAP):
+                continue  # boxes apart by more than the gap: neither crossing nor too close
             if _segments_cross(ca, np.roll(ca, -1, 0), cb, np.roll(cb, -1, 0)).any() \
                     or point_in_polygon(ca[:1], cb)[0] or point_in_polygon(cb[:1], ca)[0]:
                 raise _fail(hb, f"the curve crosses or lies inside hole {ha.name}'s; openings must be apart")

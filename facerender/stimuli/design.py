@@ -40,6 +40,7 @@ string does (``R12`` stays ``R`` whatever the sides factor says; ``4+L12`` is ``
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -47,6 +48,8 @@ from pathlib import Path
 from ..errors import InputError
 from ..files.timeline import parse_au_name
 from ..files.tomlfile import TomlFile
+from ..limits import MAX_SPP
+from ..skin.tessellate import MAX_DENSITY
 from ..muscles.facs import INTENSITY, parse_terms
 from ..skin.conform import RANGES, Conformation
 from ..timing import POSED, Phases
@@ -54,6 +57,8 @@ from .emotions import PROTOTYPES
 
 __all__ = ["View", "Identity", "Clip", "Cell", "Design", "read_design", "check_design", "VIEWS"]
 
+#: The most cells one design may cross into.
+MAX_CELLS = 100_000
 #: Named views: yaw in degrees (positive: the camera on the face's left).
 VIEWS = {"front": 0.0, "left": 30.0, "right": -30.0}
 _TOP = {"res", "spp", "seed", "rig", "density", "factors", "identity", "clip"}
@@ -233,9 +238,9 @@ def read_design(path: str | Path) -> Design:
     if not (isinstance(res, list) and len(res) == 2 and all(isinstance(v, int) and not isinstance(v, bool)
                                                              and 1 <= v <= 16384 for v in res)):
         raise f.error(f"res: expected WIDTH or [WIDTH, HEIGHT] in pixels, got {data.get('res')!r}", f.key_line("res"))
-    spp = f.integer(data, "spp", None, 1, default=64)
+    spp = f.integer(data, "spp", None, 1, MAX_SPP, default=64)
     seed = f.integer(data, "seed", None, 0, 2**32 - 1, default=0)
-    density = f.integer(data, "density", None, 100, default=0) or None
+    density = f.integer(data, "density", None, 100, MAX_DENSITY, default=0) or None
     rig = None
     if "rig" in data:
         rig = (base / f.string(data, "rig", None)).resolve()
@@ -263,6 +268,9 @@ def read_design(path: str | Path) -> Design:
     bad = [v for v in kinds if v not in ("still", "clip")]
     if bad:
         raise f.error(f"kinds: expected still or clip, got {bad[0]!r}", f.key_line("kinds", line))
+    count = math.prod(map(len, (expressions, letters, sides, views, scenes, identities, kinds)))
+    if count > MAX_CELLS:
+        raise f.error(f"the factors cross into {count} cells; a design has at most {MAX_CELLS}", line)
     cells, seen = [], set()
     for (label, expr, _), letter, side, view, scene, ident, kind in itertools.product(
             expressions, letters, sides, views, scenes, identities, kinds):

@@ -120,14 +120,16 @@ class CellPlan:
 
 
 class StimulusSink:
-    """Writes results into ``out``; the MP4 and the sidecar once a cell's images are all in."""
+    """Writes results into ``out``; the MP4 and the sidecar once a cell's images are all in.
+
+    Like :class:`facerender.jobs.sink.FrameSink` it holds the folder's lock while open,
+    and writes an image's PNG before its EXR: an EXR on disk is a complete image.
+    """
 
     def __init__(self, out: Path, plans: list[CellPlan], rows: list[dict], cols: list[str], fps: float):
-        from ..atomic import clean_stale
+        from ..jobs.sink import open_folder
 
-        self.out = Path(out)
-        self.out.mkdir(parents=True, exist_ok=True)
-        clean_stale(self.out)
+        self.out, self.lock = open_folder(out)
         self.by_image = {name: p for p in plans for name in p.images}
         self.waiting = {p.cell.name: set(p.images) for p in plans}
         self.plans = {p.cell.name: p for p in plans}
@@ -143,13 +145,11 @@ class StimulusSink:
 
         t = time.perf_counter()
         path = self.out / result.name
-        path.parent.mkdir(parents=True, exist_ok=True)
-        write_exr(path, result.rgba, result.attrs, result.layers)
         plan = self.by_image[result.name]
         png = plan.pngs[plan.images.index(result.name)] if plan.cell.kind == "clip" else \
             cell_files(plan.cell).shown
-        (self.out / png).parent.mkdir(parents=True, exist_ok=True)
         write_png(self.out / png, result.rgba)
+        write_exr(path, result.rgba, result.attrs, result.layers)  # last: the image is complete
         waiting = self.waiting[plan.cell.name]
         waiting.discard(result.name)
         if not waiting:
@@ -165,10 +165,13 @@ class StimulusSink:
         write_sidecar(self.out, plan.cell, plan.row, plan.extra)
 
     def finish(self) -> None:
-        write_csv(self.out, self.rows, self.cols)
+        try:
+            write_csv(self.out, self.rows, self.cols)
+        finally:
+            self.lock.release()
 
     def abort(self) -> None:
-        pass
+        self.lock.release()
 
 
 def _clip_poses(cell: Cell, pose: dict, design: Design, rig) -> list[dict]:

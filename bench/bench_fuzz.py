@@ -1,0 +1,58 @@
+"""Fuzzing every input format at scale (issue 16): thousands of mutated files through
+``validate`` and the command that reads each, in this process; then a sample of them as
+separate processes (what a user runs: segfaults and hangs as they happen).
+
+Prints the figures the issue asks for: cases, commands, exit codes, tracebacks, hangs,
+exits 1 (bugs), accepted-but-wrong outputs (exit 0 with NaN, infinite or out-of-bounds
+geometry or pixels), validate-said-ok-then-refused, and the first few failures. The
+suite's ``tests/test_fuzz.py`` runs the same fuzzer with a few hundred cases.
+
+``python -m bench bench_fuzz [CASES [PROCESS_CASES [SEED]]]`` (default 3000, 120, 1616).
+"""
+
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+
+import fuzzing  # noqa: E402
+
+
+def _report(title, cases, seconds):
+    s = fuzzing.summary(cases)
+    v = s["verdicts"]
+    print(f"{title}: {s['cases']} cases, {s['commands']} commands in {seconds:.0f} s; exit codes "
+          f"{dict(sorted(s['exit codes'].items(), key=lambda kv: (kv[0] is None, kv[0] or 0)))}")
+    print(f"  tracebacks {v.get('traceback', 0)}, hangs {v.get('hang', 0)}, exit 1 {v.get('exit1', 0)}, "
+          f"RuntimeWarnings {v.get('warning', 0)}, accepted but wrong {v.get('nonfinite', 0)}, "
+          f"validate ok then refused {v.get('validate-lied', 0)}, bad messages {v.get('bad-message', 0)}")
+    by_format: dict = {}
+    for c in cases:
+        ext = c.seed.rel.rsplit(".", 1)[-1]
+        by_format[ext] = by_format.get(ext, 0) + 1
+    print(f"  cases by format: {dict(sorted(by_format.items()))}")
+    bad = [(c, o) for c in cases for o in c.outcomes if o.bad]
+    for c, o in bad[:10]:
+        print(f"  FAIL {c.seed.rel} [{c.what}] {' '.join(o.argv[:2])}: {o.verdict} (exit {o.rc}) "
+              f"{o.stderr.strip()[-300:]}")
+    return len(bad)
+
+
+def main():
+    from facerender.render import setup
+
+    args = [int(a) for a in sys.argv[2:]] if len(sys.argv) > 2 and sys.argv[1] == "bench_fuzz" else []
+    n, n_proc, seed = (args + [3000, 120, 1616][len(args):])[:3]
+    setup(quiet=True)
+    t = time.perf_counter()
+    cases = fuzzing.fuzz(n, seed=seed, timeout=30.0)
+    bad = _report("in process", cases, time.perf_counter() - t)
+    t = time.perf_counter()
+    cases = fuzzing.fuzz(n_proc, seed=seed + 1, timeout=60.0, runner=fuzzing.run_cli_subprocess)
+    bad += _report("as processes", cases, time.perf_counter() - t)
+    print(f"failures: {bad}")
+
+
+if __name__ == "__main__":
+    main()
