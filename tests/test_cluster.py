@@ -106,10 +106,12 @@ def test_scheduler_survives_a_killed_worker_and_resumes(tmp_path, reference):
         for k in (3, 11, 17):
             (out / f"frame_{k:04d}.exr").unlink()
         (out / "frame_0020.exr").write_bytes(b"not an EXR")
-        run = subprocess.run([*FACERENDER, "render", str(SCRIPT), "--out", str(out), *OPTIONS, "--resume",
+        loud = [o for o in OPTIONS if o != "--quiet"]  # with the progress bar this time
+        run = subprocess.run([*FACERENDER, "render", str(SCRIPT), "--out", str(out), *loud, "--resume",
                               "--scheduler", cluster.address], capture_output=True, text=True, timeout=RUN_TIMEOUT)
         assert run.returncode == 0, run.stderr
         assert f"4 frames written to {out}, {FRAMES - 4} already complete" in run.stderr
+        assert f"{FRAMES}/{FRAMES}" in run.stderr and "workers=1" in run.stderr  # frames done, workers alive
         assert_same_frames(out, reference)
 
 
@@ -180,3 +182,52 @@ def test_regress_on_a_cluster_matches_the_goldens(tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr
     assert "all 2 case(s) match their goldens" in run.stdout
     assert run.stdout.count("FLIP 0.00000") == 2  # as close to the goldens as a local run
+
+
+class _Crasher:
+    """A worker whose process dies on frame 2 (a crash in native code, as it were)."""
+
+    def __call__(self, job):
+        from facerender.jobs.workers import FrameResult
+
+        if job.index == 2:
+            os._exit(3)
+        return FrameResult(job.index, job.name, np.zeros((2, 2, 4), np.float32), {}, {})
+
+
+def _crasher():
+    return _Crasher()
+
+
+class _Keep:
+    timings: dict = {}
+
+    def __init__(self):
+        self.got, self.aborted = [], False
+
+    def write(self, result):
+        self.got.append(result.index)
+        return result.name
+
+    def finish(self):
+        pass
+
+    def abort(self):
+        self.aborted = True
+
+
+def test_a_frame_that_kills_every_worker_stops_with_one_line():
+    import cloudpickle
+    import dask
+
+    from facerender.jobs.cluster import ClusterError, connect, run_dask
+    from facerender.jobs.plan import FrameJob
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])  # the workers cannot import the tests
+    jobs = [FrameJob(k, {}, f"frame_{k:04d}.exr") for k in range(4)]
+    sink = _Keep()
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        with connect(workers=1) as client:
+            with pytest.raises(ClusterError, match=r"frame_0002\.exr killed every worker that took it"):
+                run_dask(jobs, _crasher, sink, client=client, progress=False)
+    assert sink.aborted and 2 not in sink.got

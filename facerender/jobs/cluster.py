@@ -100,8 +100,7 @@ def connect(scheduler: str | None = None, workers: int | None = None, quiet: boo
         for name in ("distributed", "distributed.client", "distributed.worker", "distributed.nanny",
                      "distributed.scheduler", "distributed.core", "distributed.comm"):
             logging.getLogger(name).setLevel(logging.ERROR)
-    with dask.config.set({"distributed.worker.multiprocessing-method": "spawn",
-                          "distributed.worker.daemon": False}):
+    with dask.config.set({"distributed.worker.multiprocessing-method": "spawn"}):
         cluster = None
         try:
             if scheduler is not None:
@@ -185,6 +184,7 @@ def run_dask(jobs, recipe, sink, *, client, progress: bool = True, desc: str = "
     held = client.submit(_identity, recipe, key=f"recipe-{token}", pure=False)
     futures = [client.submit(_run_job, held, token, job, key=f"{desc}-{job.name}-{token}", retries=retries,
                              pure=False) for job in jobs]
+    names = {f.key: job.name for f, job in zip(futures, jobs)}
     pending = as_completed(futures)
     last_worker_seen = time.monotonic()
     try:
@@ -205,9 +205,10 @@ def run_dask(jobs, recipe, sink, *, client, progress: bool = True, desc: str = "
             for fut in batch:
                 try:
                     result = fut.result()
-                except KilledWorker as exc:
-                    raise ClusterError(f"{exc.args[0] if exc.args else 'a frame'} killed every worker that took "
-                                       "it: the worker process dies while rendering (see the worker's log)") from None
+                except KilledWorker:
+                    raise ClusterError(f"{names.get(fut.key, fut.key)} killed every worker that took it "
+                                       "(distributed.scheduler.allowed-failures + 1 of them): the worker process "
+                                       "dies while rendering it; see the workers' logs") from None
                 timings["wait"].append(time.perf_counter() - t)
                 fut.release()
                 for k, v in getattr(result, "timings", {}).items():
