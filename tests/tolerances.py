@@ -48,3 +48,12 @@ EXPORT_ROUNDTRIP_ATOL = 1e-5
 BLEND_READBACK_ATOL = 1e-6
 # In-between weights: exact arithmetic on a handful of floats.
 LEVEL_MIX_ATOL = 1e-12
+
+# --- parts (head, lids, lips, teeth, strands) and the canonical face -----------------
+# A similarity fit of exact, transformed points recovers them (float64 SVD).
+FIT_ATOL = 1e-9
+# The head's first ring against the skin's border (both float32 positions: identical).
+SEAM_ATOL = 0.0
+# The head's tangent at the seam against the skin's (cosine of the angle between the
+# outward tangents): the head leaves the mask smoothly.
+SEAM_TANGENT_COS = 0.95

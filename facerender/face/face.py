@@ -8,7 +8,7 @@ or places the eyes on its own.
 >>> from facerender.files.rig import load_rig
 >>> face = Face(load_rig(), density=2000)
 >>> [p.name for p in face.parts]
-['skin', 'eye_l', 'eye_r', 'cavity_nostril_l', 'cavity_nostril_r', 'cavity_mouth']
+['skin', 'head', 'eye_l', 'eye_r', 'cavity_nostril_l', 'cavity_nostril_r', 'cavity_mouth']
 >>> shape = face.shape("12")
 >>> shape["skin"].positions.shape[1], shape["eye_l"].radius > 0
 (3, True)
@@ -25,6 +25,7 @@ from ..muscles.facs import parse_facs
 from .geometry import bounds_of
 from .parts import Frame, Part, SkinPart, cavity_parts
 from .parts.eyes import EyePart
+from .parts.head import HeadPart
 
 __all__ = ["Face", "FaceShape", "default_parts"]
 
@@ -64,7 +65,8 @@ class FaceShape:
 def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
     eye the mask seats, and a dark card behind every other opening."""
-    return [SkinPart(rig.mask, density), *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
+    skin = SkinPart(rig.mask, density)
+    return [skin, HeadPart(skin), *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
 
 
 class Face:

@@ -68,7 +68,9 @@ def orifice_backings(patch: SplinePatch, depth: float = 0.03, grow: float = 1.3)
             continue
         rim = rim_points(patch, hole)
         lo, hi = rim.min(axis=0), rim.max(axis=0)
-        center = np.array([(lo[0] + hi[0]) / 2, hi[1] + depth, (lo[2] + hi[2]) / 2])
+        # behind the deepest rim point, and behind the skin the grown card spans
+        d = depth if not hole.name.startswith("mouth") else depth + 0.10
+        center = np.array([(lo[0] + hi[0]) / 2, hi[1] + d, (lo[2] + hi[2]) / 2])
         half = (grow * (hi[0] - lo[0]) / 2, grow * (hi[2] - lo[2]) / 2 + depth)
         out.append(Backing(hole.name, center, half))
     return tuple(out)

@@ -36,69 +36,83 @@ FURROW_ROWS = (5, 8)
 #: Columns of the nose creases (6 and 9, figure 4.11); double knots between 5|6 and 9|10.
 CREASE_COLS = (5, 9)
 
-# Surface x of the face's left half (columns 8..15) for each row, mask units.
+# Surface x of the face's left half (columns 8..15) for each row, mask units. The scale
+# is MediaPipe's canonical face at S_IOD mask units per inter-ocular distance (see
+# canonical_points): eyes at x = +-0.343, eye corners 0.20 and 0.48, mouth corners 0.27,
+# the nose wings 0.175, the face's side (in front of the ear) 0.83.
 _X_LEFT = np.array(
     [
-        [0.05, 0.15, 0.27, 0.38, 0.49, 0.58, 0.65, 0.70],  # 0 hairline
-        [0.05, 0.15, 0.27, 0.39, 0.51, 0.61, 0.68, 0.74],  # 1 forehead
-        [0.05, 0.15, 0.28, 0.40, 0.52, 0.62, 0.70, 0.76],  # 2 upper brow
-        [0.05, 0.15, 0.28, 0.41, 0.52, 0.62, 0.70, 0.76],  # 3 brow
-        [0.06, 0.15, 0.28, 0.41, 0.52, 0.62, 0.70, 0.76],  # 4 eye cover fold
-        [0.07, 0.17, 0.17, 0.36, 0.36, 0.55, 0.55, 0.75],  # 5 infraorbital furrow (doubled)
-        [0.08, 0.16, 0.27, 0.38, 0.49, 0.59, 0.67, 0.74],  # 6 nose side / cheek
-        [0.07, 0.15, 0.26, 0.37, 0.48, 0.58, 0.66, 0.72],  # 7 nostrils / cheek
-        [0.06, 0.15, 0.15, 0.32, 0.32, 0.52, 0.52, 0.70],  # 8 nasolabial furrow (doubled)
-        [0.04, 0.10, 0.16, 0.22, 0.34, 0.46, 0.57, 0.66],  # 9 upper lip, corner at col 11
-        [0.04, 0.10, 0.16, 0.22, 0.33, 0.44, 0.54, 0.62],  # 10 lower lip, corner at col 11
-        [0.04, 0.10, 0.16, 0.22, 0.30, 0.38, 0.45, 0.52],  # 11 chin
+        [0.06, 0.17, 0.29, 0.41, 0.53, 0.64, 0.74, 0.82],  # 0 hairline
+        [0.06, 0.17, 0.30, 0.43, 0.56, 0.68, 0.79, 0.87],  # 1 forehead
+        [0.06, 0.17, 0.31, 0.44, 0.57, 0.70, 0.81, 0.90],  # 2 upper brow
+        [0.06, 0.16, 0.30, 0.44, 0.57, 0.69, 0.80, 0.89],  # 3 brow
+        [0.06, 0.17, 0.30, 0.43, 0.56, 0.68, 0.80, 0.90],  # 4 eye cover fold
+        [0.07, 0.19, 0.19, 0.40, 0.40, 0.63, 0.63, 0.91],  # 5 infraorbital furrow (doubled)
+        [0.08, 0.17, 0.29, 0.41, 0.54, 0.68, 0.81, 0.93],  # 6 nose side / cheek
+        [0.07, 0.17, 0.28, 0.40, 0.53, 0.67, 0.80, 0.92],  # 7 nostrils / cheek
+        [0.06, 0.17, 0.17, 0.35, 0.35, 0.59, 0.59, 0.86],  # 8 nasolabial furrow (doubled)
+        [0.045, 0.12, 0.19, 0.27, 0.39, 0.52, 0.66, 0.81],  # 9 upper lip, corner at col 11
+        [0.045, 0.12, 0.19, 0.27, 0.38, 0.50, 0.62, 0.75],  # 10 lower lip, corner at col 11
+        [0.045, 0.12, 0.19, 0.27, 0.36, 0.46, 0.57, 0.67],  # 11 chin and jaw line
     ]
 )
-# Surface z of each row (the face's horizontals), mask units.
-_Z_ROW = np.array([0.78, 0.55, 0.34, 0.16, 0.04, -0.19, -0.36, -0.52, -0.66, -0.80, -0.94, -1.20])
-# Depth (at x = 0) of each row without the nose: forehead, brow ridge, cheeks, lips, chin.
-_Y_PROFILE = np.array([0.05, -0.07, -0.11, -0.12, -0.09, -0.08, -0.09, -0.10, -0.12, -0.15, -0.14, -0.10])
-# How far back the face turns toward its sides, per row (y gained at |x| = 0.76); the front
-# is flat to |x| = _X_FLAT (the appendix puts brow and forehead at y ~ -0.12 out to x = 0.4).
-_X_FLAT = 0.30
-_Y_SIDE = np.array([0.40, 0.42, 0.44, 0.45, 0.46, 0.44, 0.42, 0.42, 0.44, 0.48, 0.52, 0.56])
+# Surface z of each row (the face's horizontals), mask units: eye centres at -0.086, the
+# base of the nose -0.60, the mouth -0.84, the chin boss -1.33 (canonical_points).
+_Z_ROW = np.array([0.72, 0.46, 0.30, 0.14, 0.02, -0.19, -0.36, -0.50, -0.63, -0.74, -0.91, -1.46])
+# Row 11 is the mask's lower border: the chin in the middle, rising along the jaw line.
+_Z_JAW = np.array([-1.46, -1.45, -1.43, -1.39, -1.33, -1.26, -1.17, -1.07])
+
+#: The canonical face's scale in the mask: mask units per inter-ocular distance, and the
+#: eye centres' height and depth. Least squares over SPEC.md section 2's landmarks (inner
+#: brow, outer brow, nose root, mouth corners) against their canonical counterparts
+#: (landmarks 285/336, 282/334, 417/351, 291); every landmark lies within 0.05 of its
+#: zipper (the mouth corners 0.048 wider and 0.024 higher than AU12's zipper).
+S_IOD, Z_EYE, Y_EYE = 0.686, -0.086, 0.038
 
 
-def _feature_depth(r: int, c: int, x: float) -> float:
-    """Depth offsets of the features on top of the head's curve (negative = forward)."""
-    left = c >= COLS // 2
-    k = c if left else COLS - 1 - c  # the mirrored left-side column, 8..15
-    d = 0.0
-    # Nose: the columns beside the midline come forward from the root down to the tip;
-    # the next columns out make its sides and the nostril wings.
-    nose = {8: {4: -0.02, 5: -0.10, 6: -0.19, 7: -0.25, 8: -0.07}, 9: {5: -0.02, 6: -0.05, 7: -0.08, 8: -0.02}}
-    d += nose.get(k, {}).get(r, 0.0)
-    # Eye sockets: the openings sit back from the brow and the cheek.
-    if r in (4, 5) and k in (9, 10, 11, 12):
-        d += {9: 0.05, 10: 0.08, 11: 0.08, 12: 0.05}[k] * (0.8 if r == 4 else 1.0)
-    # Cheekbones.
-    if r in (6, 7) and k in (11, 12, 13):
-        d += -0.05
-    # Lips come forward of the cheeks; the mouth corners tuck in.
-    if r in (9, 10) and k in (8, 9, 10):
-        d += -0.02
-    if r in (9, 10) and k == 11:
-        d += 0.02
-    # Chin boss.
-    if r == 11 and k in (8, 9):
-        d += -0.03
-    return d
+def canonical_points() -> np.ndarray:
+    """(468, 3) float64: MediaPipe's canonical face (data/reference) in mask units and axes.
+
+    Its inter-ocular distance (eye centres: landmarks 33/133 and 263/362) becomes
+    :data:`S_IOD`, the eye centres sit at height :data:`Z_EYE` and depth :data:`Y_EYE`.
+    """
+    from ..lookdev.canonical import read_obj_vertices, inter_ocular, EYE_CORNERS
+    from ..paths import data_dir
+
+    V = read_obj_vertices(data_dir() / "reference" / "canonical_face_model.obj")
+    eye = V[[i for pair in EYE_CORNERS for i in pair]].mean(axis=0)
+    c = (V - eye) / inter_ocular(V)
+    return np.stack([S_IOD * c[:, 0], Y_EYE - S_IOD * c[:, 2], Z_EYE + S_IOD * c[:, 1]], axis=1)
+
+
+def _canonical_depth(x: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """The canonical face's depth y at (x, z), linear over its frontal triangulation;
+    outside it (above the forehead, beyond the cheeks) the nearest edge's depth, turning
+    back as the cranium does (0.8 per unit squared of distance)."""
+    from scipy.interpolate import LinearNDInterpolator
+    from scipy.spatial import cKDTree
+
+    V = canonical_points()
+    xz = V[:, [0, 2]]
+    q = np.stack([x, z], axis=-1)
+    y = LinearNDInterpolator(xz, V[:, 1])(q)
+    out = ~np.isfinite(y)
+    if out.any():
+        d, k = cKDTree(xz).query(q[out])
+        y[out] = V[k, 1] + 0.8 * d**2
+    return y
 
 
 def _targets() -> np.ndarray:
-    """(12, 16, 3) surface targets, one per control point role."""
+    """(12, 16, 3) surface targets, one per control point role: x and z from the tables,
+    depth from the canonical face."""
     T = np.zeros((ROWS, COLS, 3))
-    for r in range(ROWS):
-        for c in range(COLS):
-            k = c if c >= COLS // 2 else COLS - 1 - c
-            x = _X_LEFT[r, k - COLS // 2] * (1 if c >= COLS // 2 else -1)
-            s = (max(abs(x) - _X_FLAT, 0.0) / (0.76 - _X_FLAT)) ** 2
-            y = _Y_PROFILE[r] + _Y_SIDE[r] * s + _feature_depth(r, c, x)
-            T[r, c] = (x, y, _Z_ROW[r])
+    for c in range(COLS):
+        k = c if c >= COLS // 2 else COLS - 1 - c
+        T[:, c, 0] = _X_LEFT[:, k - COLS // 2] * (1 if c >= COLS // 2 else -1)
+        T[:, c, 2] = _Z_ROW
+        T[-1, c, 2] = _Z_JAW[k - COLS // 2]
+    T[..., 1] = _canonical_depth(T[..., 0], T[..., 2])
     return T
 
 
@@ -141,7 +155,7 @@ def _holes(u_knots, v_knots) -> tuple:
         "nostril_l": _almond((7.55, 8.45), 0.30, 0.22, n=8, pinch=0.2),
         "nostril_r": _almond((7.55, 6.55), 0.30, 0.22, n=8, pinch=0.2),
         # the mouth between rows 9 and 10, its corners next to columns 4 and 11
-        "mouth": _almond((9.5, 7.5), 3.45, 0.26, n=16, pinch=0.7),
+        "mouth": _almond((9.5, 7.5), 3.45, 0.10, n=16, pinch=0.7),
     }
     holes = []
     for name, rc in shapes.items():

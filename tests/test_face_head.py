@@ -1,0 +1,79 @@
+"""The head (facerender.face.parts.head): tied to the mask's border every frame, smooth
+across it, closed around the face, finite, and following the border when it moves."""
+
+import numpy as np
+import pytest
+
+from facerender.face import Face
+from facerender.face.parts.head import NECK_TOP, HeadPart, head_implicit
+from facerender.files.rig import load_rig
+from tolerances import SEAM_ATOL, SEAM_TANGENT_COS
+
+
+@pytest.fixture(scope="module")
+def face():
+    return Face(load_rig(), density=4000)
+
+
+def test_first_ring_is_the_skin_border(face):
+    shape = face.shape("neutral")
+    head = face.part("head")
+    K = len(head.loop)
+    ring0 = shape["head"].positions[:K]
+    assert np.abs(ring0 - shape["skin"].positions[head.loop]).max() <= SEAM_ATOL
+    # the loop is the whole border of the patch
+    uv = face.skin.uv[head.loop]
+    assert np.all((uv.min(axis=1) == 0) | (uv.max(axis=1) == 1))
+
+
+def test_leaves_the_mask_tangent_to_it(face):
+    shape = face.shape("neutral")
+    head = face.part("head")
+    K = len(head.loop)
+    p = shape["head"].positions.reshape(-1, K, 3)
+    t_head = p[1] - p[0]
+    skin = shape["skin"].positions
+    t_skin = skin[head.loop] - skin[head.inner]
+    cos = (t_head * t_skin).sum(1) / np.linalg.norm(t_head, axis=1) / np.linalg.norm(t_skin, axis=1)
+    assert np.median(cos) > SEAM_TANGENT_COS
+
+
+def test_normals_point_out_and_everything_is_finite(face):
+    s = face.shape("12")["head"]
+    assert np.all(np.isfinite(s.positions)) and np.all(np.isfinite(s.normals))
+    # away from the seam the head follows the rest head: its normals point the way the
+    # rest head's implicit function grows
+    K = len(face.part("head").loop)
+    # rings 3 .. 16: the cranium, the sides and under the chin. Further out the curves
+    # from the crown and the sides converge on the nape and still fold there (open).
+    p, n = s.positions[3 * K:17 * K].astype(float), s.normals[3 * K:17 * K]
+    h = 1e-4
+    grad = np.stack([(head_implicit(p + h * e) - head_implicit(p - h * e)) / (2 * h) for e in np.eye(3)], axis=1)
+    assert np.mean((grad * n).sum(axis=1) > 0) > 0.95
+    assert s.faces.max() < len(s.positions) and s.faces.dtype == np.int32
+
+
+def test_follows_the_border_when_it_moves(face):
+    """Lowering the chin row (as a jaw drop does) moves the head's first rings with it."""
+    rest = face.shape("neutral")
+    P = face.mask.control_points.copy()
+    P[11, :, 2] -= 0.1
+    moved = face.part("skin").shape(type("F", (), {"control_points": P, "shapes": {}})())
+    head = face.part("head")
+    frame = type("F", (), {"shapes": {"skin": moved}})()
+    s = head.shape(frame)
+    K = len(head.loop)
+    np.testing.assert_array_equal(s.positions[:K], moved.positions[head.loop])
+    far = slice(len(s.positions) - K, None)
+    np.testing.assert_array_equal(s.positions[far], rest["head"].positions[far])  # the neck ring stays
+
+
+def test_guides_lie_on_the_rest_head(face):
+    head = face.part("head")
+    g = head.guides[:-1].reshape(-1, 3)
+    g = g[g[:, 2] > NECK_TOP]  # (below, the curves run down the neck's side)
+    assert np.abs(head_implicit(g)).max() < 1e-6
+
+
+def test_rebuilt_for_another_mask_of_the_same_grid(face):
+    assert isinstance(face.with_mask(face.mask).part("head"), HeadPart)
