@@ -15,25 +15,33 @@ def face():
     return Face(load_rig(), density=4000)
 
 
+def setup_of(face):
+    return face.part("head").setup(face.skin.uv)
+
+
 def test_first_ring_is_the_skin_border(face):
     shape = face.shape("neutral")
-    head = face.part("head")
-    K = len(head.loop)
+    f = setup_of(face)
+    K = len(f["loop"])
     ring0 = shape["head"].positions[:K]
-    assert np.abs(ring0 - shape["skin"].positions[head.loop]).max() <= SEAM_ATOL
-    # the loop is the whole border of the patch
-    uv = face.skin.uv[head.loop]
-    assert np.all((uv.min(axis=1) == 0) | (uv.max(axis=1) == 1))
+    assert np.abs(ring0 - shape["skin"].positions[f["loop"]]).max() <= SEAM_ATOL
+    # the loop is the whole border of the patch, each border vertex once
+    uv = face.skin.uv
+    on = np.flatnonzero((uv.min(axis=1) == 0) | (uv.max(axis=1) == 1))
+    assert sorted(f["loop"].tolist()) == on.tolist()
+    # consecutive loop vertices are neighbours on the border (no jumps)
+    step = np.linalg.norm(np.diff(uv[f["loop"]], axis=0), axis=1)
+    assert step.max() < 0.1
 
 
 def test_leaves_the_mask_tangent_to_it(face):
     shape = face.shape("neutral")
-    head = face.part("head")
-    K = len(head.loop)
+    f = setup_of(face)
+    K = len(f["loop"])
     p = shape["head"].positions.reshape(-1, K, 3)
     t_head = p[1] - p[0]
     skin = shape["skin"].positions
-    t_skin = skin[head.loop] - skin[head.inner]
+    t_skin = skin[f["loop"]] - skin[f["inner"]]
     cos = (t_head * t_skin).sum(1) / np.linalg.norm(t_head, axis=1) / np.linalg.norm(t_skin, axis=1)
     assert np.median(cos) > SEAM_TANGENT_COS
 
@@ -43,7 +51,7 @@ def test_normals_point_out_and_everything_is_finite(face):
     assert np.all(np.isfinite(s.positions)) and np.all(np.isfinite(s.normals))
     # away from the seam the head follows the rest head: its normals point the way the
     # rest head's implicit function grows
-    K = len(face.part("head").loop)
+    K = len(setup_of(face)["loop"])
     # rings 3 .. 16: the cranium, the sides and under the chin. Further out the curves
     # from the crown and the sides converge on the nape and still fold there (open).
     p, n = s.positions[3 * K:17 * K].astype(float), s.normals[3 * K:17 * K]
@@ -62,18 +70,27 @@ def test_follows_the_border_when_it_moves(face):
     head = face.part("head")
     frame = type("F", (), {"shapes": {"skin": moved}})()
     s = head.shape(frame)
-    K = len(head.loop)
-    np.testing.assert_array_equal(s.positions[:K], moved.positions[head.loop])
+    f = setup_of(face)
+    K = len(f["loop"])
+    np.testing.assert_array_equal(s.positions[:K], moved.positions[f["loop"]])
     far = slice(len(s.positions) - K, None)
     np.testing.assert_array_equal(s.positions[far], rest["head"].positions[far])  # the neck ring stays
 
 
 def test_guides_lie_on_the_rest_head(face):
-    head = face.part("head")
-    g = head.guides[:-1].reshape(-1, 3)
+    g = setup_of(face)["guides"][:-1].reshape(-1, 3)
     g = g[g[:, 2] > NECK_TOP]  # (below, the curves run down the neck's side)
     assert np.abs(head_implicit(g)).max() < 1e-6
 
 
 def test_rebuilt_for_another_mask_of_the_same_grid(face):
     assert isinstance(face.with_mask(face.mask).part("head"), HeadPart)
+
+
+def test_fits_an_adaptive_skin(face):
+    """The renderer's skin (tessellated for a screen) gets a head on its own border."""
+    screen = face.for_screen(200.0)
+    shape = screen.shape("neutral")
+    f = screen.part("head").setup(screen.skin.uv)
+    K = len(f["loop"])
+    np.testing.assert_array_equal(shape["head"].positions[:K], shape["skin"].positions[f["loop"]])

@@ -66,7 +66,7 @@ def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
     eye the mask seats, and a dark card behind every other opening."""
     skin = SkinPart(rig.mask, density)
-    return [skin, HeadPart(skin), *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
+    return [skin, HeadPart(rig.mask), *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
 
 
 class Face:

@@ -92,33 +92,41 @@ def _slerp(a, b, t):
 
 
 class HeadPart(Part):
-    """The head around the skin (a :class:`~facerender.face.parts.skin.SkinPart`).
+    """The head around the skin.
 
     Parameters
     ----------
-    skin : SkinPart
-        Its tessellation gives the border loop; its shape each frame gives A and B.
+    mask : facerender.skin.SplinePatch
+        The rest mask: its border gives the curves' starts and the guides.
+
+    The border loop is taken from the skin's shape in each frame (its vertices with u or
+    v at 0 or 1, once around), so the head fits whatever tessellation the skin has (the
+    uniform lattice, or the renderer's adaptive one): what is fixed per tessellation (the
+    loop, the guides, the bases) is computed on first sight of it and kept.
     """
 
     name = "head"
     material = "skin"
     frames_camera = False
 
-    def __init__(self, skin):
-        self.skin = skin
-        mesh = skin.mesh
-        loop = self._border_loop(mesh)
-        rest, _ = mesh.evaluate(skin.mask.control_points)
-        rest = np.asarray(rest, np.float64)
-        # Run the loop counter-clockwise seen from the front (x right, z up).
-        c = rest[loop].mean(axis=0)
-        ang = np.unwrap(np.arctan2(rest[loop, 2] - c[2], rest[loop, 0] - c[0]))
-        if ang[-1] < ang[0]:
-            loop = loop[::-1]
-        self.loop = loop
-        self.inner = self._inner_neighbours(mesh, loop)
+    def __init__(self, mask):
+        self.mask = mask
+        self._topology = None  # (skin faces array, its setup)
+
+    def setup(self, skin_uv: np.ndarray) -> dict:
+        """What is fixed for a skin tessellation with vertex parameters ``skin_uv``."""
+        from scipy.spatial import cKDTree
+
+        from ...skin.tessellate import surface_basis
+
+        loop = border_loop(skin_uv)
+        interior = np.flatnonzero((skin_uv.min(axis=1) > 0) & (skin_uv.max(axis=1) < 1))
+        _, k = cKDTree(skin_uv[interior]).query(skin_uv[loop])
+        inner = interior[k]
+        B = surface_basis(self.mask, skin_uv[loop])[0]
+        A = B @ self.mask.control_points.reshape(-1, 3)
+        c = A.mean(axis=0)
         # Guide points: from each border vertex's direction to its neck-ring point.
-        A = rest[loop]
         phi = np.arctan2(A[:, 2] - c[2], A[:, 0] - c[0])  # 0 = the face's left, pi/2 = up
         alpha = phi + np.pi / 2  # 0 at the throat (front), pi at the nape
         neck = np.stack([NECK_RX * np.sin(alpha), NECK_Y - NECK_RY * np.cos(alpha), np.full_like(alpha, NECK_Z)], 1)
@@ -134,75 +142,46 @@ class HeadPart(Part):
         dirs = np.concatenate([_slerp(d0, via, t[t <= 1]), _slerp(via, d1, t[t > 1] - 1)])
         dirs /= np.linalg.norm(dirs, axis=-1, keepdims=True)
         guides = _on_head(dirs.reshape(-1, 3)).reshape(dirs.shape)  # (GUIDES - 1, K, 3)
-        self.guides = np.concatenate([guides, neck[None]], axis=0)  # ends on the neck ring
-        n_ctrl = 2 + len(self.guides)
-        knots = knot_vector(n_ctrl)
-        t = np.linspace(0.0, 1.0, RINGS)
-        basis = basis_matrix(knots, t)  # (RINGS, n_ctrl)
-        dbasis = basis_matrix(knots, t, derivative=1)
-        self._b_ab, self._db_ab = basis[:, :2].astype(np.float32), dbasis[:, :2].astype(np.float32)
-        self._fixed = np.einsum("tc,ckd->tkd", basis[:, 2:], self.guides).astype(np.float32)
-        self._fixed_dv = np.einsum("tc,ckd->tkd", dbasis[:, 2:], self.guides).astype(np.float32)
+        guides = np.concatenate([guides, neck[None]], axis=0)  # ends on the neck ring
+        knots = knot_vector(2 + len(guides))
+        tt = np.linspace(0.0, 1.0, RINGS)
+        basis = basis_matrix(knots, tt)  # (RINGS, n_ctrl)
+        dbasis = basis_matrix(knots, tt, derivative=1)
         K = len(loop)
         i, j = np.meshgrid(np.arange(RINGS - 1), np.arange(K), indexing="ij")
         a = i * K + j
         b = i * K + (j + 1) % K
         quads = np.stack([a, b, b + K, a + K], axis=-1).reshape(-1, 4)
-        self.faces = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]).astype(np.int32)
-        tt, ss = np.meshgrid(t, np.arange(K) / K, indexing="ij")
-        self.uv = np.stack([ss.ravel(), tt.ravel()], axis=1)
-        self._orient = 1.0
-        shape = self._shape(rest)
-        out = (shape.positions - HEAD_CENTRE) * shape.normals
-        if np.sum(out) < 0:
-            self._orient = -1.0
+        v, u = np.meshgrid(tt, np.arange(K) / K, indexing="ij")
+        return dict(
+            loop=loop, inner=inner, guides=guides,
+            b_ab=basis[:, :2].astype(np.float32), db_ab=dbasis[:, :2].astype(np.float32),
+            fixed=np.einsum("tc,ckd->tkd", basis[:, 2:], guides).astype(np.float32),
+            fixed_dv=np.einsum("tc,ckd->tkd", dbasis[:, 2:], guides).astype(np.float32),
+            faces=np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]).astype(np.int32),
+            uv=np.stack([u.ravel(), v.ravel()], axis=1),
+        )
 
-    @staticmethod
-    def _lattice_vertex(mesh) -> np.ndarray:
-        """(nu * nv,) int: the vertex of each lattice point, -1 where it was dropped."""
-        nu, nv = len(mesh.lattice_u), len(mesh.lattice_v)
-        where = np.full(nu * nv, -1)
-        where[mesh.lattice_index] = np.arange(len(mesh.lattice_index))
-        return where
+    def _setup_for(self, skin) -> dict:
+        if self._topology is None or self._topology[0] is not skin.faces:
+            self._topology = (skin.faces, self.setup(np.asarray(skin.uv)))
+        return self._topology[1]
 
-    @classmethod
-    def _border_loop(cls, mesh) -> np.ndarray:
-        """The lattice vertices on the patch's edge, once around (they always stay)."""
-        nu, nv = len(mesh.lattice_u), len(mesh.lattice_v)
-        i = np.concatenate([np.arange(nu - 1), np.full(nv - 1, nu - 1), np.arange(nu - 1, 0, -1), np.zeros(nv - 1, int)])
-        j = np.concatenate([np.zeros(nu - 1, int), np.arange(nv - 1), np.full(nu - 1, nv - 1), np.arange(nv - 1, 0, -1)])
-        loop = cls._lattice_vertex(mesh)[i * nv + j]
-        if np.any(loop < 0):
-            raise ValueError("the skin's tessellation dropped a border lattice point: the head needs them all")
-        return loop
-
-    @classmethod
-    def _inner_neighbours(cls, mesh, loop):
-        """For each border vertex (a lattice point on the patch's edge), the lattice vertex
-        one step inside, across the border (diagonally at the corners)."""
-        nu, nv = len(mesh.lattice_u), len(mesh.lattice_v)
-        where = cls._lattice_vertex(mesh)
-        i, j = np.divmod(mesh.lattice_index[loop], nv)
-        i2 = i + (i == 0) - (i == nu - 1)
-        j2 = j + (j == 0) - (j == nv - 1)
-        inner = where[i2 * nv + j2]
-        if np.any(inner < 0):
-            raise ValueError("a lattice point next to the mask's border was dropped: the head needs it")
-        return inner
-
-    def _shape(self, skin_positions) -> MeshShape:
-        dtype = np.asarray(skin_positions).dtype
-        p = np.asarray(skin_positions)
-        A = p[self.loop].astype(np.float32)
-        out = A - p[self.inner]
+    def _shape(self, skin) -> MeshShape:
+        """The head for a skin :class:`MeshShape` of this frame."""
+        f = self._setup_for(skin)
+        p = np.asarray(skin.positions)
+        dtype = p.dtype
+        A = p[f["loop"]].astype(np.float32)
+        out = A - p[f["inner"]]
         out /= np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-12)
         B = A + np.float32(TANGENT_STEP) * out
         K = len(A)
         # Only A and B move: rings = basis[:, :2] (A, B) + the guides' fixed share.
         AB = np.stack([A, B]).reshape(2, K * 3)
-        rings = (self._b_ab @ AB).reshape(RINGS, K, 3) + self._fixed
+        rings = (f["b_ab"] @ AB).reshape(RINGS, K, 3) + f["fixed"]
         rings[0] = A  # exactly the skin's border: no crack
-        dv = (self._db_ab @ AB).reshape(RINGS, K, 3) + self._fixed_dv
+        dv = (f["db_ab"] @ AB).reshape(RINGS, K, 3) + f["fixed_dv"]
         du = np.empty_like(rings)
         du[:, 1:-1] = rings[:, 2:] - rings[:, :-2]
         du[:, 0] = rings[:, 1] - rings[:, -1]
@@ -211,12 +190,28 @@ class HeadPart(Part):
         n[..., 0] = du[..., 1] * dv[..., 2] - du[..., 2] * dv[..., 1]
         n[..., 1] = du[..., 2] * dv[..., 0] - du[..., 0] * dv[..., 2]
         n[..., 2] = du[..., 0] * dv[..., 1] - du[..., 1] * dv[..., 0]
-        n *= self._orient / np.maximum(np.sqrt((n * n).sum(axis=-1, keepdims=True)), 1e-12)
+        n /= np.maximum(np.sqrt((n * n).sum(axis=-1, keepdims=True)), 1e-12)  # outward (the loop runs clockwise seen from the front)
         return MeshShape(rings.reshape(-1, 3).astype(dtype, copy=False), n.reshape(-1, 3).astype(dtype, copy=False),
-                         self.uv, self.faces)
+                         f["uv"], f["faces"])
 
     def shape(self, frame: Frame) -> MeshShape:
-        return self._shape(frame.shapes["skin"].positions)
+        return self._shape(frame.shapes["skin"])
 
     def for_mask(self, mask) -> "HeadPart":
-        return self
+        return HeadPart(mask)
+
+
+def border_loop(uv: np.ndarray) -> np.ndarray:
+    """(K,) int: the vertices on the patch's edge (u or v at 0 or 1) once around it: the
+    top edge (v = 0) by rising u, the side u = 1 down, the bottom back, the side u = 0 up.
+
+    >>> border_loop(np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0.5, 0.5], [0.5, 0]])).tolist()
+    [0, 5, 1, 2, 3]
+    """
+    uv = np.asarray(uv, np.float64)
+    u, v = uv[:, 0], uv[:, 1]
+    on = (uv.min(axis=1) <= 0) | (uv.max(axis=1) >= 1)
+    # perimeter coordinate: 0..1 top, 1..2 right side, 2..3 bottom, 3..4 left side
+    s = np.where(v <= 0, u, np.where(u >= 1, 1 + v, np.where(v >= 1, 3 - u, 4 - v)))
+    idx = np.flatnonzero(on)
+    return idx[np.argsort(s[idx] % 4, kind="stable")]
