@@ -81,10 +81,22 @@ def measure(face=None, keep: Path | None = None):
 
 
 def main():
-    fit = measure(keep=ROOT / "bench" / "results" / "canonical")
+    from facerender.face import Face, default_parts
+    from facerender.face.parts.head import HeadPart
+    from facerender.files.rig import load_rig
+
+    rig = load_rig()
+    parts = default_parts(rig)
+    faces = {"default parts": Face(rig), "with the head": Face(rig, parts=[parts[0], HeadPart(rig.mask), *parts[1:]])}
     print("neutral face vs MediaPipe's canonical face (FaceMesh, similarity fit), inter-ocular distances")
     print("target: all <= 0.05, every region <= 0.07")
-    print(fit.table())
+    fits = {name: measure(face, keep=ROOT / "bench" / "results" / "canonical" / name.replace(" ", "_"))
+            for name, face in faces.items()}
+    print(f"{'region':10s} " + " ".join(f"{n:>14s}" for n in fits))
+    first = next(iter(fits.values()))
+    for region in ["all", *first.regions]:
+        print(f"{region:10s} " + " ".join(f"{(f.rms if region == 'all' else f.regions[region]):14.4f}"
+                                            for f in fits.values()))
 
 
 if __name__ == "__main__":

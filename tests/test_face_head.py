@@ -4,15 +4,21 @@ across it, closed around the face, finite, and following the border when it move
 import numpy as np
 import pytest
 
-from facerender.face import Face
+from facerender.face import Face, default_parts
 from facerender.face.parts.head import NECK_TOP, HeadPart, head_implicit
 from facerender.files.rig import load_rig
 from tolerances import SEAM_ATOL, SEAM_TANGENT_COS
 
 
+def with_head(rig, density):
+    """A face of the default parts and the head (not yet among the default parts)."""
+    parts = default_parts(rig, density)
+    return Face(rig, density, [parts[0], HeadPart(rig.mask), *parts[1:]])
+
+
 @pytest.fixture(scope="module")
 def face():
-    return Face(load_rig(), density=4000)
+    return with_head(load_rig(), 4000)
 
 
 def setup_of(face):
@@ -59,6 +65,10 @@ def test_normals_point_out_and_everything_is_finite(face):
     grad = np.stack([(head_implicit(p + h * e) - head_implicit(p - h * e)) / (2 * h) for e in np.eye(3)], axis=1)
     assert np.mean((grad * n).sum(axis=1) > 0) > 0.95
     assert s.faces.max() < len(s.positions) and s.faces.dtype == np.int32
+    # the triangles wind counter-clockwise about their normals (as every part's do)
+    q = s.positions.astype(float)
+    cross = np.cross(q[s.faces[:, 1]] - q[s.faces[:, 0]], q[s.faces[:, 2]] - q[s.faces[:, 0]])
+    assert np.mean((cross * s.normals[s.faces].sum(axis=1)).sum(axis=1) > 0) > 0.9
 
 
 def test_follows_the_border_when_it_moves(face):

@@ -72,7 +72,7 @@ class TestAccuracy:
         exact, normal = uniform.evaluate(P)
         pos, _ = adapt.evaluate(P)
         tri = adapt.uv[adapt.faces]  # (F, 3, 2)
-        _, cand = cKDTree(tri.mean(axis=1)).query(uniform.uv, k=12)
+        _, cand = cKDTree(tri.mean(axis=1)).query(uniform.uv, k=48)  # large triangles by the mouth corners
         best = np.full(len(uniform.uv), np.inf)
         for k in range(cand.shape[1]):
             f = cand[:, k]

@@ -8,7 +8,7 @@ or places the eyes on its own.
 >>> from facerender.files.rig import load_rig
 >>> face = Face(load_rig(), density=2000)
 >>> [p.name for p in face.parts]
-['skin', 'head', 'eye_l', 'eye_r', 'cavity_nostril_l', 'cavity_nostril_r', 'cavity_mouth']
+['skin', 'eye_l', 'eye_r', 'cavity_nostril_l', 'cavity_nostril_r', 'cavity_mouth']
 >>> shape = face.shape("12")
 >>> shape["skin"].positions.shape[1], shape["eye_l"].radius > 0
 (3, True)
@@ -25,7 +25,6 @@ from ..muscles.facs import parse_facs
 from .geometry import bounds_of
 from .parts import Frame, Part, SkinPart, cavity_parts
 from .parts.eyes import EyePart
-from .parts.head import HeadPart
 
 __all__ = ["Face", "FaceShape", "default_parts"]
 
@@ -66,7 +65,7 @@ def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
     eye the mask seats, and a dark card behind every other opening."""
     skin = SkinPart(rig.mask, density)
-    return [skin, HeadPart(rig.mask), *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
+    return [skin, *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
 
 
 class Face:
