@@ -15,6 +15,7 @@ import numpy as np
 from .. import __version__
 from ..camera import Camera
 from ..errors import InputError
+from ..limits import check_finite
 from .exr import zipper_attr
 from .materials import part_bsdf
 from .mesh import MeshUpdater
@@ -35,6 +36,9 @@ class FaceRenderer:
     settings : RenderSettings
     camera : Camera or (origin, target, up, fov), optional
         None frames the rest face with the scene's camera.
+    spec : SceneSpec, optional
+        A scene already read (and changed: a stimulus view turns it,
+        :func:`facerender.render.views.turned_scene`); None loads ``settings.scene``.
 
     Raises
     ------
@@ -43,7 +47,7 @@ class FaceRenderer:
         another variant than ``settings.variant``.
     """
 
-    def __init__(self, face, settings: RenderSettings, camera=None):
+    def __init__(self, face, settings: RenderSettings, camera=None, spec=None):
         import mitsuba as mi
 
         self.variant = current_variant()
@@ -52,7 +56,7 @@ class FaceRenderer:
                                f"call facerender.render.setup({settings.variant!r}) first")
         self._mi = mi
         self.settings = settings
-        self.spec = load_scene(settings.scene)
+        self.spec = spec if spec is not None else load_scene(settings.scene)
         rest = face.shape(None)
         #: The scene's own framing of the rest face (``camera`` overrides it).
         self.default_camera = fit_camera(self.spec, rest.bounds(), settings.width / settings.height)
@@ -123,7 +127,10 @@ class FaceRenderer:
     def render_beauty(self) -> np.ndarray:
         """(H, W, 4) float32 RGBA of the scene as it is."""
         img = self._mi.render(self.scene, spp=self.settings.spp, seed=self.settings.seed)
-        return np.array(img, dtype=np.float32)
+        rgba = np.array(img, dtype=np.float32)
+        check_finite(rgba, "the scene renders pixels that are not finite (check its radiance and camera)",
+                     self.spec.path)
+        return rgba
 
     def render_aovs(self) -> dict:
         """{name: (H, W, k)} from the aov-only pass ({} when no AOVs were asked for)."""
@@ -131,6 +138,7 @@ class FaceRenderer:
             return {}
         img = np.array(self._mi.render(self.scene, integrator=self.aov_integrator, spp=self._aov_spp,
                                        seed=self.settings.seed), dtype=np.float32)
+        check_finite(img, "the scene's AOV pass gives values that are not finite", self.spec.path)
         out, i = {}, 0
         for name in self.settings.aovs:
             k = 1 if name == "depth" else 3
