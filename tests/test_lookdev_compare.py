@@ -21,7 +21,7 @@ pytestmark = pytest.mark.slow
 SHEET_BOX_PX = 3.0
 # Rendered eye centres mapped by the eye fit against the photograph's (pixels).
 EYE_FIT_PX = 1e-6
-# The rendered face's proportions (width / height of its box) against the drawings' 0.72.
+# The rendered face's proportions (width / height of its box) against the drawings' 0.76.
 ASPECT_RTOL = 0.03
 RENDER = ["--res", "64x64", "--spp", "4", "--seed", "3"]
 
@@ -98,7 +98,7 @@ def test_rendered_face_proportions_match_the_drawings():
     face = stills.face()
     still = stills.render(face, "neutral", None, scene="facs", res=(64, 64), spp=4, seed=3)
     b = framing.projected_box(still.camera, still.shape["skin"].positions, (64, 64))
-    assert b.width / b.height == pytest.approx(0.72, rel=ASPECT_RTOL)
+    assert b.width / b.height == pytest.approx(0.76, rel=ASPECT_RTOL)
 
 
 def test_thesis_figure_set():

@@ -52,7 +52,7 @@ def draw_photo(expr: str, size=(240, 300), face=None, eyes=(0.29, 0.43, 0.71, 0.
     size : (int, int)
         Width and height in pixels.
     face : (x0, y0, x1, y1), optional
-        The head's box; default: centred, 60 % of the height, 0.72 wide for 1 tall.
+        The head's box; default: centred, 60 % of the height, 0.76 wide for 1 tall (the mask v2 box).
     eyes : (u1, v1, u2, v2)
         Eye centres as fractions of the head box.
     seed : int
@@ -63,7 +63,7 @@ def draw_photo(expr: str, size=(240, 300), face=None, eyes=(0.29, 0.43, 0.71, 0.
     w, h = size
     if face is None:
         fh = 0.6 * h
-        fw = 0.72 * fh
+        fw = 0.76 * fh
         face = ((w - fw) / 2, (h - fh) / 2, (w + fw) / 2, (h + fh) / 2)
     box = Box(*map(float, face))
     au = au_intensities(expr)
