@@ -75,6 +75,7 @@ def settings_from_args(args):
 
 
 def run(args) -> int:
+    from ..atomic import output_folder
     from ..jobs.render import render_frames
     from ..motion import Timeline
     from .cluster_options import cluster_from_args
@@ -84,6 +85,7 @@ def run(args) -> int:
     if not args.script.is_file():
         raise InputError("script not found", args.script)
     settings = settings_from_args(args)
+    output_folder(args.out)  # a file, a read-only folder: said now, before any work
     scheduler, workers = cluster_from_args(args)
     if args.frames is not None:
         parse_frames(args.frames, 1 << 62)  # syntax and order now; the range once the script is read

@@ -26,7 +26,8 @@ FORMATS = ("exr", "obj", "ply")
 class RenderResult:
     """What a render did.
 
-    ``rendered`` / ``skipped``: frame numbers; ``timings``: wall seconds per frame by stage
+    ``rendered`` / ``skipped``: frame numbers (``remade_previews``: skipped frames whose
+    missing PNG was made again from the EXR); ``timings``: wall seconds per frame by stage
     (``shape``, ``upload``, ``render``, ``aov``, ``write`` (on the writer thread), ``wait``
     (the main thread blocked on the writer)), CPU seconds (``cpu_shape``, ``cpu_upload``,
     ``cpu_render`` (the process, all threads, during render + aov), ``cpu_write`` (the
@@ -40,6 +41,7 @@ class RenderResult:
     files: list = field(default_factory=list)
     timings: dict = field(default_factory=dict)
     variant: str = ""
+    remade_previews: list = field(default_factory=list)
 
 
 def render_script(script, out, face, *, settings=None, frames=None, fmt: str = "exr", resume: bool = False,
@@ -105,47 +107,53 @@ def render_frames(face, poses, out, *, settings=None, frames=None, fmt: str = "e
     todo = range(len(poses)) if frames is None else frames
     if len(todo) and (todo[0] < 0 or todo[-1] >= len(poses)):
         raise InputError(f"--frames {todo[0]}:{todo[-1]}: the script has {len(poses)} frames (0..{len(poses) - 1})")
-    out = Path(out)
-    result = RenderResult(out=out, frames=list(todo))
+    result = RenderResult(out=Path(out), frames=list(todo))
+    from .sink import open_folder
 
     cluster = scheduler is not None or workers is not None
-    if fmt in ("obj", "ply"):
-        from .sink import MeshSink
-        from .workers import MeshRecipe, MeshWorker
+    out, lock = open_folder(out)  # first: a second render into the folder stops here, at once
+    try:
+        if fmt in ("obj", "ply"):
+            from .sink import MeshSink
+            from .workers import MeshRecipe, MeshWorker
 
-        jobs, result.skipped = plan_frames(poses, todo, fmt, out, resume=resume)
-        sink = MeshSink(out)
-        setup = time.perf_counter() - t_setup
-        run = _run(jobs, MeshRecipe(face.rig, face.density) if cluster else MeshWorker(face), sink, cluster,
-                   scheduler, workers, progress=progress, desc="meshes", on_frame=on_frame,
-                   skipped=len(result.skipped))
-    else:
-        from ..render.exr import is_complete
-        from .sink import FrameSink
-        from .workers import RenderRecipe, RenderWorker
-
-        if cluster:  # the workers build the renderer; here only what the hashes need
-            from ..render.scene import load_scene
-            from ..render.setup import current_variant
-
-            variant = settings.variant or current_variant()
-            scene_text = load_scene(settings.scene).text()
-            worker = RenderRecipe.of(face, settings, variant, script)
+            jobs, result.skipped = plan_frames(poses, todo, fmt, out, resume=resume)
+            sink = MeshSink(out, lock=lock)
+            worker = MeshRecipe(face.rig, face.density) if cluster else MeshWorker(face)
+            desc = "meshes"
         else:
-            worker = RenderWorker(face, settings, script)
-            variant = worker.variant
-            scene_text = worker.renderer.spec.text()
-        result.variant = variant
+            from ..render.exr import is_complete
+            from .sink import FrameSink
+            from .workers import RenderRecipe, RenderWorker
 
-        def hash_of(pose):
-            return settings_hash(settings, variant, script_text, scene_text, face.mask, pose)
+            if cluster:  # the workers build the renderer; here only what the hashes need
+                from ..render.scene import load_scene
+                from ..render.setup import current_variant
 
-        jobs, result.skipped = plan_frames(poses, todo, "exr", out, resume=resume, hash_of=hash_of,
-                                           is_done=is_complete)
-        sink = FrameSink(out, previews, [j.index for j in jobs], len(poses), ordered=not cluster)
-        setup = time.perf_counter() - t_setup
-        run = _run(jobs, worker, sink, cluster, scheduler, workers, progress=progress, on_frame=on_frame,
-                   skipped=len(result.skipped))
+                variant = settings.variant or current_variant()
+                scene_text = load_scene(settings.scene).text()
+                worker = RenderRecipe.of(face, settings, variant, script)
+            else:
+                worker = RenderWorker(face, settings, script)
+                variant = worker.variant
+                scene_text = worker.renderer.spec.text()
+            result.variant = variant
+
+            def hash_of(pose):
+                return settings_hash(settings, variant, script_text, scene_text, face.mask, pose)
+
+            jobs, result.skipped = plan_frames(poses, todo, "exr", out, resume=resume, hash_of=hash_of,
+                                               is_done=is_complete)
+            sink = FrameSink(out, previews, [j.index for j in jobs], len(poses), ordered=not cluster,
+                             skipped=result.skipped, lock=lock)
+            result.remade_previews = sink.remade
+            desc = "render"
+    except BaseException:
+        lock.release()
+        raise
+    setup = time.perf_counter() - t_setup
+    run = _run(jobs, worker, sink, cluster, scheduler, workers, progress=progress, desc=desc, on_frame=on_frame,
+               skipped=len(result.skipped))
     result.rendered = [j.index for j in jobs]
     result.files = run["files"]
     result.timings = run["timings"]
