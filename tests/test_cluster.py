@@ -228,6 +228,7 @@ def test_a_frame_that_kills_every_worker_stops_with_one_line():
     sink = _Keep()
     with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
         with connect(workers=1) as client:
-            with pytest.raises(ClusterError, match=r"frame_0002\.exr killed every worker that took it"):
+            # Dask cannot tell which of a dead worker's frames killed it: a frame it held names it
+            with pytest.raises(ClusterError, match=r"worker processes keep dying: frame_000[0-3]\.exr was on"):
                 run_dask(jobs, _crasher, sink, client=client, progress=False)
     assert sink.aborted and 2 not in sink.got

@@ -206,9 +206,9 @@ def run_dask(jobs, recipe, sink, *, client, progress: bool = True, desc: str = "
                 try:
                     result = fut.result()
                 except KilledWorker:
-                    raise ClusterError(f"{names.get(fut.key, fut.key)} killed every worker that took it "
-                                       "(distributed.scheduler.allowed-failures + 1 of them): the worker process "
-                                       "dies while rendering it; see the workers' logs") from None
+                    raise ClusterError(f"the worker processes keep dying: {names.get(fut.key, fut.key)} was on every "
+                                       "one of them that died (distributed.scheduler.allowed-failures + 1); a "
+                                       "frame crashes the worker, see the workers' logs") from None
                 timings["wait"].append(time.perf_counter() - t)
                 fut.release()
                 for k, v in getattr(result, "timings", {}).items():
