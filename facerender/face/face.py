@@ -68,7 +68,8 @@ class FaceShape:
 def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
     eye the mask seats, and a dark card behind every other opening."""
-    return [SkinPart(rig.mask, density), *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
+    skin = SkinPart(rig.mask, density)
+    return [skin, *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
 
 
 class Face:
