@@ -45,6 +45,14 @@ def run(capsys, *argv):
     return rc, err
 
 
+def set_point_x(spl, value):
+    """Control point (1, 0)'s x in the .spl to ``value`` (text); returns its line."""
+    text, n = re.subn(r"^(  1 0 )\S+", rf"\g<1>{value}", spl.read_text(), count=1, flags=re.M)
+    assert n == 1
+    spl.write_text(text)
+    return line_no(spl, f"  1 0 {value} ")
+
+
 def line_no(path, text):
     return next(i for i, line in enumerate(path.read_text().splitlines(), 1) if text in line)
 
@@ -94,8 +102,7 @@ class TestControlPoints:
     @pytest.mark.parametrize("value", ["1e39", "1e30", "1e308"])
     def test_out_of_range_coordinate(self, data, capsys, tmp_path, value):
         spl = data / "masks" / "default.spl"
-        edit(spl, "  1 0 -0.74 ", f"  1 0 {value} ")
-        line = line_no(spl, f"  1 0 {value} ")
+        line = set_point_x(spl, value)
         for argv in (["validate", spl], ["pose", "neutral", "--out", tmp_path / "a.obj", *rig(data)]):
             rc, said = run(capsys, *argv)
             assert rc == 2 and said.endswith(f"default.spl:{line}: expected control point (1, 0) (x) in "
@@ -110,7 +117,7 @@ class TestControlPoints:
     def test_in_range_spike_is_a_correct_face(self, data, capsys, tmp_path):
         # 99 is in range: the face is made, finite, with the spike where the file puts it.
         spl = data / "masks" / "default.spl"
-        edit(spl, "  1 0 -0.74 ", "  1 0 99 ")
+        set_point_x(spl, "99")
         rc, _ = run(capsys, "pose", "neutral", "--density", 2000, "--out", tmp_path / "a.obj", *rig(data))
         v = obj_vertices(tmp_path / "a.obj")
         assert rc == 0 and np.isfinite(v).all() and 1.0 < v[:, 0].max() <= 99.0
