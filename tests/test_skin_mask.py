@@ -200,18 +200,3 @@ class TestConformation:
         B, _, _ = surface_basis(patch, uv)
         assert np.all(np.isfinite(B @ patch.control_points.reshape(-1, 3)))
 
-
-class TestBackings:
-    def test_a_dark_card_behind_every_other_opening(self, patch, surface):
-        from facerender.skin.orifices import orifice_backings, rim_points
-
-        cards = {c.name: c for c in orifice_backings(patch)}
-        assert set(cards) == {"nostril_l", "nostril_r", "mouth"}
-        for hole in patch.holes:
-            if hole.name not in cards:
-                continue
-            card, rim = cards[hole.name], rim_points(patch, hole)
-            assert card.center[1] > rim[:, 1].max()  # behind the opening
-            hx, hz = card.half_size
-            assert np.all(np.abs(rim[:, 0] - card.center[0]) < hx)  # covers it
-            assert np.all(np.abs(rim[:, 2] - card.center[2]) < hz)

@@ -23,8 +23,10 @@ COSINE_ATOL = 1e-12
 # landmark that counts as "moves" (mask units), and the most a still one may move.
 APPEARANCE_MIN = 0.02
 STILL_ATOL = 1e-12
-# A left-only AU: a right-side landmark moves at most this fraction of its left twin.
-LEFT_ONLY_LEAK = 0.02
+# A left-only AU: a right-side landmark moves at most this fraction of its left twin (the
+# B-spline support of the innermost column, 0.11 from the midline, reaches the right inner
+# brow: L1 moves it 3 % as far as the left one).
+LEFT_ONLY_LEAK = 0.04
 # Mirror symmetry of the moved mesh under symmetry ON (mask units).
 MESH_MIRROR_ATOL = 1e-9
 

@@ -1,14 +1,12 @@
-"""What sits behind the orifices: eye globes, and dark backings for the mouth and nostrils.
+"""What sits behind the orifices: the eye globes, and the rims the mouth and nostrils hang on.
 
 The mask is a shell (thesis section 4.2), so through its mouth and nostrils one would see
-whatever lies behind the head. The eyes get globes (a thesis shortcoming we fix); the other
-openings get a dark card each, set just behind their rim, standing in for the cavity.
-Both are separate objects computed from the rest mask and do not stretch with the skin.
+whatever lies behind the head. The eyes get globes (a thesis shortcoming we fix), computed
+from the rest mask; they do not stretch with the skin. The other openings get a dark cup
+each, hung from the posed rim every frame (:mod:`facerender.face.parts.cavities`).
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -16,16 +14,7 @@ from .patch import EyeGlobe, SplinePatch, TrimCurve
 from .tessellate import surface_basis
 from .trim import curve_points
 
-__all__ = ["Backing", "rim_points", "seat_eyes", "orifice_backings"]
-
-
-@dataclass(frozen=True)
-class Backing:
-    """A dark card behind an opening: centre (3,), half extents in x and z, mask units."""
-
-    name: str
-    center: np.ndarray
-    half_size: tuple
+__all__ = ["rim_points", "seat_eyes"]
 
 
 def rim_points(patch: SplinePatch, hole: TrimCurve, count: int = 64) -> np.ndarray:
@@ -55,20 +44,3 @@ def seat_eyes(patch: SplinePatch, depth_clearance: float = 0.006, margin: float 
         eyes.append(EyeGlobe(hole.name, np.array([cx, cy, cz]), float(radius)))
     return tuple(eyes)
 
-
-def orifice_backings(patch: SplinePatch, depth: float = 0.03, grow: float = 1.3) -> tuple:
-    """A :class:`Backing` behind every opening that is not an eye.
-
-    The card stands ``depth`` behind the rim's deepest point, facing the camera (-y), and
-    ``grow`` times the rim's extent, so it still covers the opening when the lips move.
-    """
-    out = []
-    for hole in patch.holes:
-        if hole.name.startswith("eye"):
-            continue
-        rim = rim_points(patch, hole)
-        lo, hi = rim.min(axis=0), rim.max(axis=0)
-        center = np.array([(lo[0] + hi[0]) / 2, hi[1] + depth, (lo[2] + hi[2]) / 2])
-        half = (grow * (hi[0] - lo[0]) / 2, grow * (hi[2] - lo[2]) / 2 + depth)
-        out.append(Backing(hole.name, center, half))
-    return tuple(out)

@@ -36,14 +36,17 @@ FURROW_ROWS = (5, 8)
 #: Columns of the nose creases (6 and 9, figure 4.11); double knots between 5|6 and 9|10.
 CREASE_COLS = (5, 9)
 
-# Surface x of the face's left half (columns 8..15) for each row, mask units.
+# Surface x of the face's left half (columns 8..15) for each row, mask units. The inner
+# brow points (column 8 of rows 2-4) stand 0.11 from the midline: AU4 draws them 0.111
+# toward it (au4.au, verbatim), and nearer than that the two brows pass through each
+# other at the glabella.
 _X_LEFT = np.array(
     [
         [0.05, 0.15, 0.27, 0.38, 0.49, 0.58, 0.65, 0.70],  # 0 hairline
         [0.05, 0.15, 0.27, 0.39, 0.51, 0.61, 0.68, 0.74],  # 1 forehead
-        [0.05, 0.15, 0.28, 0.40, 0.52, 0.62, 0.70, 0.76],  # 2 upper brow
-        [0.05, 0.15, 0.28, 0.41, 0.52, 0.62, 0.70, 0.76],  # 3 brow
-        [0.06, 0.15, 0.28, 0.41, 0.52, 0.62, 0.70, 0.76],  # 4 eye cover fold
+        [0.11, 0.16, 0.28, 0.40, 0.52, 0.62, 0.70, 0.76],  # 2 upper brow
+        [0.11, 0.16, 0.28, 0.41, 0.52, 0.62, 0.70, 0.76],  # 3 brow
+        [0.11, 0.16, 0.28, 0.41, 0.52, 0.62, 0.70, 0.76],  # 4 eye cover fold
         [0.07, 0.17, 0.17, 0.36, 0.36, 0.55, 0.55, 0.75],  # 5 infraorbital furrow (doubled)
         [0.08, 0.16, 0.27, 0.38, 0.49, 0.59, 0.67, 0.74],  # 6 nose side / cheek
         [0.07, 0.15, 0.26, 0.37, 0.48, 0.58, 0.66, 0.72],  # 7 nostrils / cheek
@@ -53,8 +56,10 @@ _X_LEFT = np.array(
         [0.04, 0.10, 0.16, 0.22, 0.30, 0.38, 0.45, 0.52],  # 11 chin
     ]
 )
-# Surface z of each row (the face's horizontals), mask units.
-_Z_ROW = np.array([0.78, 0.55, 0.34, 0.16, 0.04, -0.19, -0.36, -0.52, -0.66, -0.80, -0.94, -1.20])
+# Surface z of each row (the face's horizontals), mask units. Rows 1-2 leave AU2 room:
+# it raises the brow rows 3-4 by 0.258 (au2.au, verbatim), and with row 2 lower than 0.40
+# the brow passes it and the forehead folds into a shelf.
+_Z_ROW = np.array([0.78, 0.58, 0.40, 0.16, 0.04, -0.19, -0.36, -0.52, -0.66, -0.80, -0.94, -1.20])
 # Depth (at x = 0) of each row without the nose: forehead, brow ridge, cheeks, lips, chin.
 _Y_PROFILE = np.array([0.05, -0.07, -0.11, -0.12, -0.09, -0.08, -0.09, -0.10, -0.12, -0.15, -0.14, -0.10])
 # How far back the face turns toward its sides, per row (y gained at |x| = 0.76); the front
