@@ -13,11 +13,13 @@ import importlib
 import sys
 
 from ..errors import InputError
+from ..jobs.cluster import ClusterError
 
 __all__ = ["main", "COMMANDS"]
 
 # Order is the order of `facerender --help`.
-COMMANDS = ("render", "pose", "timeline", "stimuli", "edit", "compare", "regress", "validate", "mask", "info")
+COMMANDS = ("render", "pose", "export", "import-au", "timeline", "stimuli", "edit", "compare", "regress", "validate",
+            "mask", "info")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -28,10 +30,11 @@ class _Parser(argparse.ArgumentParser):
 
 def _modules():
     for name in COMMANDS:
+        module = f"{__name__}.{name.replace('-', '_')}"  # import-au lives in import_au.py
         try:
-            yield name, importlib.import_module(f"{__name__}.{name}")
+            yield name, importlib.import_module(module)
         except ModuleNotFoundError as exc:
-            if exc.name != f"{__name__}.{name}":
+            if exc.name != module:
                 raise
 
 
@@ -54,6 +57,9 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:
         print(f"facerender {args.command}: {exc}", file=sys.stderr)
         return 2
+    except ClusterError as exc:  # a Dask cluster that cannot go on: one line, not a traceback
+        print(f"facerender {args.command}: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"facerender {args.command}: interrupted", file=sys.stderr)
         return 130
