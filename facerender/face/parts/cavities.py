@@ -56,6 +56,13 @@ class CavityPart(Part):
         bottom = np.stack([n + i, n + j, np.full(n, 2 * n)], 1)
         self._faces = np.concatenate([walls, bottom]).astype(np.int32)
         self._uv = np.zeros((2 * n + 1, 2))
+        # wind the triangles counter-clockwise seen from outside the face, as the skin's
+        # (the trimming curve may run either way round)
+        rest = self.shape(Frame({}, mask.control_points, {}))
+        p, f = rest.positions, self._faces
+        facing = np.cross(p[f[:, 1]] - p[f[:, 0]], p[f[:, 2]] - p[f[:, 0]]) @ rest.normals[0]
+        if facing.sum() < 0:
+            self._faces = self._faces[:, ::-1].copy()
 
     def shape(self, frame: Frame) -> MeshShape:
         B, Bu, Bv = self._basis
@@ -73,7 +80,7 @@ class CavityPart(Part):
         ring = rim + RIM_MARGIN * across - RIM_DEPTH * axis
         inner = centre + BOTTOM_SCALE * (ring - centre) - BOTTOM_DEPTH * axis
         positions = np.concatenate([ring, inner, (centre - (BOTTOM_DEPTH + RIM_DEPTH) * axis)[None]])
-        normals = np.repeat(axis[None], len(positions), axis=0)  # a dark two-sided material
+        normals = np.repeat(-axis[None], len(positions), axis=0)  # toward the camera; two-sided
         return MeshShape(positions, normals, self._uv, self._faces)
 
     def for_mask(self, mask) -> "CavityPart":
