@@ -23,8 +23,10 @@ COSINE_ATOL = 1e-12
 # landmark that counts as "moves" (mask units), and the most a still one may move.
 APPEARANCE_MIN = 0.02
 STILL_ATOL = 1e-12
-# A left-only AU: a right-side landmark moves at most this fraction of its left twin.
-LEFT_ONLY_LEAK = 0.02
+# A left-only AU: a right-side landmark moves at most this fraction of its left twin (the
+# B-spline support of the innermost column, 0.11 from the midline, reaches the right inner
+# brow: L1 moves it 3 % as far as the left one).
+LEFT_ONLY_LEAK = 0.04
 # Mirror symmetry of the moved mesh under symmetry ON (mask units).
 MESH_MIRROR_ATOL = 1e-9
 
@@ -49,6 +51,14 @@ BLEND_READBACK_ATOL = 1e-6
 # In-between weights: exact arithmetic on a handful of floats.
 LEVEL_MIX_ATOL = 1e-12
 
+# --- parts (head, lids, lips, teeth, strands) and the canonical face -----------------
+# A similarity fit of exact, transformed points recovers them (float64 SVD).
+FIT_ATOL = 1e-9
+# The head's first ring against the skin's border (both float32 positions: identical).
+SEAM_ATOL = 0.0
+# The head's tangent at the seam against the skin's (cosine of the angle between the
+# outward tangents): the head leaves the mask smoothly.
+SEAM_TANGENT_COS = 0.95
 # --- the facepath integrator (tests/test_render_integrator.py) ----------------------
 # Its image against path's at 512 spp each: the whole frame's mean, and the worst 8x8
 # block (relative): a light missed or counted twice moves a block by >= 5 %.

@@ -28,11 +28,18 @@ def add_track_arguments(p):
 
 
 def script_from_args(path: Path, rig, args, quiet: bool = False):
-    """The Script of a .scr file, or of an AU track (.csv) with its report printed."""
+    """The Script of a .scr file, of a FACS timeline (.toml, compiled:
+    :func:`facerender.timing.compile_timeline`), or of an AU track (.csv) with its report
+    printed."""
     from ..files.scr import read_script
 
     if not path.is_file():
         raise InputError("script not found", path)
+    if path.suffix.lower() == ".toml":
+        from ..files.timeline import read_timeline
+        from ..timing import compile_timeline
+
+        return compile_timeline(read_timeline(path), rig)
     if path.suffix.lower() != ".csv":
         return read_script(path, rig)
     from ..exchange.au_tracks import script_from_csv
@@ -59,6 +66,9 @@ def run(args) -> int:
         raise InputError(f"expected a .csv file, got {args.csv.name!r}")
     if args.out.suffix.lower() != ".scr":
         raise InputError(f"--out must end in .scr, got {args.out.name!r}")
+    from ..atomic import output_file
+
+    output_file(args.out)
     if args.rig is not None and not args.rig.is_file():
         raise InputError("rig name file not found", args.rig)
     script = script_from_args(args.csv, load_rig(args.rig), args)

@@ -29,7 +29,8 @@ import uuid
 
 __all__ = ["ClusterError", "connect", "run_dask", "CONNECT_TIMEOUT", "NO_WORKER_TIMEOUT"]
 
-#: Seconds to reach a scheduler, and for the first worker to join it.
+#: Seconds for the first worker to join the scheduler (reaching the scheduler itself takes
+#: Dask's ``distributed.comm.timeouts.connect``).
 CONNECT_TIMEOUT = 60.0
 #: Seconds a run may go on with no worker alive before it stops with an error.
 NO_WORKER_TIMEOUT = 120.0
@@ -99,13 +100,13 @@ def connect(scheduler: str | None = None, workers: int | None = None, quiet: boo
         for name in ("distributed", "distributed.client", "distributed.worker", "distributed.nanny",
                      "distributed.scheduler", "distributed.core", "distributed.comm"):
             logging.getLogger(name).setLevel(logging.ERROR)
-    with dask.config.set({"distributed.worker.multiprocessing-method": "spawn",
-                          "distributed.worker.daemon": False}):
+    with dask.config.set({"distributed.worker.multiprocessing-method": "spawn"}):
         cluster = None
         try:
             if scheduler is not None:
                 try:
-                    client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+                    # Dask's own connect timeout (30 s; DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT)
+                    client = Client(scheduler, timeout=dask.config.get("distributed.comm.timeouts.connect"))
                 except (OSError, TimeoutError) as exc:
                     raise ClusterError(f"cannot reach the Dask scheduler at {scheduler}: {exc}; start one with "
                                        "`dask scheduler` and give its tcp://HOST:PORT") from None
@@ -183,6 +184,7 @@ def run_dask(jobs, recipe, sink, *, client, progress: bool = True, desc: str = "
     held = client.submit(_identity, recipe, key=f"recipe-{token}", pure=False)
     futures = [client.submit(_run_job, held, token, job, key=f"{desc}-{job.name}-{token}", retries=retries,
                              pure=False) for job in jobs]
+    names = {f.key: job.name for f, job in zip(futures, jobs)}
     pending = as_completed(futures)
     last_worker_seen = time.monotonic()
     try:
@@ -203,9 +205,10 @@ def run_dask(jobs, recipe, sink, *, client, progress: bool = True, desc: str = "
             for fut in batch:
                 try:
                     result = fut.result()
-                except KilledWorker as exc:
-                    raise ClusterError(f"{exc.args[0] if exc.args else 'a frame'} killed every worker that took "
-                                       "it: the worker process dies while rendering (see the worker's log)") from None
+                except KilledWorker:
+                    raise ClusterError(f"the worker processes keep dying: {names.get(fut.key, fut.key)} was on every "
+                                       "one of them that died (distributed.scheduler.allowed-failures + 1); a "
+                                       "frame crashes the worker, see the workers' logs") from None
                 timings["wait"].append(time.perf_counter() - t)
                 fut.release()
                 for k, v in getattr(result, "timings", {}).items():
