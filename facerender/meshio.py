@@ -1,4 +1,11 @@
-"""Mesh and control-point export: Wavefront OBJ, binary PLY, and JSON control grids."""
+"""Mesh and control-point export: Wavefront OBJ, binary PLY, and JSON control grids.
+
+A whole face (:func:`write_shape`) goes to OBJ as one object per part (``o skin``,
+``o eye_l``, ...), each with ``usemtl`` naming its material, in the face's part order;
+triangle parts (and spheres and cards, through ``to_mesh()``) as ``v``/``vt``/``vn``/``f``,
+strand parts (a shape with ``polylines()``: hair) as ``v`` and ``l`` line elements. PLY
+holds one triangle mesh: the skin.
+"""
 
 from __future__ import annotations
 
@@ -11,7 +18,8 @@ from .atomic import atomic_path, write_text
 from .errors import InputError
 from .limits import MAX_GEOMETRY, check_finite
 
-__all__ = ["MESH_FORMATS", "check_mesh", "write_mesh", "write_obj", "write_ply", "write_control_points"]
+__all__ = ["MESH_FORMATS", "check_mesh", "write_mesh", "write_shape", "write_obj", "write_obj_parts", "write_ply",
+           "write_control_points"]
 
 MESH_FORMATS = (".obj", ".ply")
 
@@ -36,6 +44,64 @@ def write_obj(path, positions, normals, uv, faces) -> Path:
             np.savetxt(f, np.repeat(i, 3, axis=1), fmt="f %d/%d/%d %d/%d/%d %d/%d/%d")
 
     return _atomic(Path(path), write)
+
+
+def write_obj_parts(path, parts) -> Path:
+    """Wavefront OBJ with one object a part.
+
+    Parameters
+    ----------
+    parts : iterable of (name, material, shape)
+        A shape with ``polylines()`` (a list of (K, 3) arrays) is written as ``l``
+        elements; any other through ``to_mesh()`` as ``v``/``vt``/``vn``/``f``. Indices are
+        1-based and run on across objects, as OBJ's are.
+    """
+    meshes = []
+    for name, material, shape in parts:
+        if hasattr(shape, "polylines"):
+            lines = [np.asarray(p, np.float64) for p in shape.polylines()]
+            check_mesh(f"{path} ({name})", np.concatenate(lines) if lines else np.zeros((0, 3)), np.zeros((0, 3)))
+            meshes.append((name, material, lines))
+        else:
+            m = shape.to_mesh()
+            check_mesh(f"{path} ({name})", m.positions, m.normals, m.uv)
+            meshes.append((name, material, m))
+
+    def write(tmp):
+        v = vt = 0
+        with open(tmp, "w", encoding="ascii") as f:
+            f.write("# facerender face: one object a part\n")
+            for name, material, m in meshes:
+                f.write(f"o {name}\nusemtl {material}\n")
+                if isinstance(m, list):  # strands
+                    for line in m:
+                        np.savetxt(f, line, fmt="v %.7g %.7g %.7g")
+                        f.write("l " + " ".join(str(v + 1 + i) for i in range(len(line))) + "\n")
+                        v += len(line)
+                    continue
+                np.savetxt(f, m.positions, fmt="v %.7g %.7g %.7g")
+                # OBJ texture space has v up; the parts' v runs down (the patch's rows).
+                np.savetxt(f, np.column_stack([m.uv[:, 0], 1.0 - m.uv[:, 1]]), fmt="vt %.7g %.7g")
+                np.savetxt(f, m.normals, fmt="vn %.6g %.6g %.6g")
+                i = np.asarray(m.faces, np.int64) + 1
+                np.savetxt(f, np.column_stack([i[:, 0] + v, i[:, 0] + vt, i[:, 0] + v, i[:, 1] + v, i[:, 1] + vt,
+                                               i[:, 1] + v, i[:, 2] + v, i[:, 2] + vt, i[:, 2] + v]),
+                           fmt="f %d/%d/%d %d/%d/%d %d/%d/%d")
+                v += len(m.positions)
+                vt += len(m.positions)
+
+    return _atomic(Path(path), write)
+
+
+def write_shape(path, shape) -> Path:
+    """Write a whole face's ``shape`` (:class:`facerender.face.FaceShape`) by the path's
+    suffix: OBJ with one object a part (:func:`write_obj_parts`), PLY with the skin."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix == ".obj":
+        return write_obj_parts(path, [(name, shape.materials[name], s) for name, s in shape])
+    skin = shape["skin"]
+    return write_mesh(path, skin.positions, skin.normals, skin.uv, skin.faces)
 
 
 def write_ply(path, positions, normals, uv, faces) -> Path:

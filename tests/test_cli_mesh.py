@@ -31,6 +31,35 @@ def test_pose_neutral_obj_default_density(tmp_path, capsys):
     assert faces.min() == 1 and faces.max() == counts["v"]
 
 
+def test_pose_obj_has_one_object_a_part(tmp_path):
+    """Every part of the face as its own object, the skin's vertices exactly the shape's."""
+    from facerender.face import Face
+    from facerender.files.rig import load_rig
+
+    out = tmp_path / "smile.obj"
+    assert main(["pose", "12", "--out", str(out), "--density", "2000"]) == 0
+    face = Face(load_rig(), density=2000)
+    shape = face.shape("12")
+    objects, current = {}, None
+    for line in out.read_text().splitlines():
+        tag, _, rest = line.partition(" ")
+        if tag == "o":
+            current = objects.setdefault(rest, {"v": [], "f": [], "usemtl": None})
+        elif tag == "usemtl":
+            current["usemtl"] = rest
+        elif tag in ("v", "f"):
+            current[tag].append(rest)
+    assert list(objects) == [p.name for p in face.parts]
+    assert {n: o["usemtl"] for n, o in objects.items()} == {p.name: p.material for p in face.parts}
+    skin = np.array([[float(x) for x in v.split()] for v in objects["skin"]["v"]])
+    np.testing.assert_allclose(skin, shape["skin"].positions, atol=1e-6)
+    first = 1
+    for name, o in objects.items():  # each object's faces use its own vertices (1-based, running on)
+        idx = np.array([[int(c.split("/")[0]) for c in f.split()] for f in o["f"]])
+        assert idx.min() == first and idx.max() == first + len(o["v"]) - 1, name
+        first += len(o["v"])
+
+
 def test_pose_ply_density_and_control_points(tmp_path):
     out, cp = tmp_path / "smile.ply", tmp_path / "cp.json"
     assert main(["pose", "12", "--out", str(out), "--density", "3000", "--control-points", str(cp)]) == 0

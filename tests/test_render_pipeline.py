@@ -174,7 +174,9 @@ class TestSequence:
     def test_meshes(self, face, tmp_path):
         res = render_frames(face, poses(2), tmp_path, fmt="obj", progress=False)
         assert res.rendered == [0, 1]
-        assert (tmp_path / "frame_0001.obj").read_text().count("\nf ") == len(face.skin.faces)
+        text = (tmp_path / "frame_0001.obj").read_text()
+        assert [line[2:] for line in text.splitlines() if line.startswith("o ")] == [p.name for p in face.parts]
+        assert text.count("\nf ") == sum(len(face.shape(None)[p.name].to_mesh().faces) for p in face.parts)
 
 
 class TestOptions:

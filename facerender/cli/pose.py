@@ -28,7 +28,7 @@ def add_arguments(p):
 
 def run(args) -> int:
     from ..atomic import output_file
-    from ..meshio import MESH_FORMATS, write_control_points, write_mesh
+    from ..meshio import MESH_FORMATS, write_control_points, write_shape
     from ..skin.tessellate import check_density
     from .options import load_face, parse_res
 
@@ -53,9 +53,11 @@ def run(args) -> int:
     if args.control_points:
         write_control_points(args.control_points, face.rig.control_points(pose))
     if suffix in MESH_FORMATS:
-        skin = face.shape(pose)["skin"]
-        write_mesh(args.out, skin.positions, skin.normals, skin.uv, skin.faces)
-        print(f"wrote {args.out} ({len(skin.positions)} vertices, {len(skin.faces)} triangles)")
+        shape = face.shape(pose)
+        write_shape(args.out, shape)
+        skin = shape["skin"]
+        parts = f", {len(face.parts)} parts" if suffix == ".obj" else " (the skin)"
+        print(f"wrote {args.out} ({len(skin.positions)} skin vertices, {len(skin.faces)} triangles{parts})")
         return 0
     from ..render import setup
     from ..render.still import render_still

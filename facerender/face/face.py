@@ -47,12 +47,15 @@ class FaceShape:
         In the face's part order.
     framing : tuple of str
         The parts a camera frames (:attr:`Part.frames_camera`).
+    materials : dict {name: material name}
+        Each part's material (:attr:`Part.material`), for writers that need no Face.
     """
 
     pose: dict
     control_points: np.ndarray
     parts: dict
     framing: tuple
+    materials: dict = None
 
     def __getitem__(self, name: str):
         return self.parts[name]
@@ -149,7 +152,7 @@ class Face:
                 frame.shapes[part.name] = part.shape(frame)
                 self._check(pose, check_part, frame.shapes[part.name], f"part {part.name!r}")
         return FaceShape(frame.pose, frame.control_points, frame.shapes,
-                         tuple(p.name for p in self.parts if p.frames_camera))
+                         tuple(p.name for p in self.parts if p.frames_camera), {p.name: p.material for p in self.parts})
 
     def _check(self, pose: Mapping, check, value, what: str, **kw) -> None:
         """Run an output check; on failure say what made the bad shape (the mask, the

@@ -104,18 +104,18 @@ class FrameSink:
 
 
 class MeshSink:
-    """Writes :class:`~facerender.jobs.workers.MeshResult` s as OBJ/PLY meshes of the skin."""
+    """Writes :class:`~facerender.jobs.workers.MeshResult` s: OBJ with every part, PLY
+    with the skin (:func:`facerender.meshio.write_shape`)."""
 
     def __init__(self, out, lock: FolderLock | None = None):
         self.out, self.lock = (Path(out), lock) if lock is not None else open_folder(out)
         self.timings = {"write": []}
 
     def write(self, result) -> Path:
-        from ..meshio import write_mesh
+        from ..meshio import write_shape
 
         t = time.perf_counter()
-        skin = result.shape["skin"]
-        path = write_mesh(self.out / result.name, skin.positions, skin.normals, skin.uv, skin.faces)
+        path = write_shape(self.out / result.name, result.shape)
         self.timings["write"].append(time.perf_counter() - t)
         return path
 
