@@ -282,10 +282,11 @@ class TestOutput:
 
     @pytest.fixture
     def small_disk(self, tmp_path):
-        """A 192 kB tmpfs (root with CAP_SYS_ADMIN); skipped elsewhere."""
+        """A 2 MB tmpfs (root with CAP_SYS_ADMIN); skipped elsewhere. A few whole-face OBJ
+        frames (skin, globes, cards: ~0.3 MB each at --density 400) fit, then it is full."""
         mnt = tmp_path / "disk"
         mnt.mkdir()
-        if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=192k", "tmpfs", str(mnt)],
+        if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2m", "tmpfs", str(mnt)],
                           capture_output=True).returncode:
             pytest.skip("cannot mount a small tmpfs here")
         yield mnt
