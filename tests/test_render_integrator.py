@@ -87,6 +87,34 @@ class TestExpectation:
         np.testing.assert_allclose(a, b, rtol=INTEGRATOR_SAME_RTOL, atol=INTEGRATOR_SAME_RTOL * b.max())
 
 
+    @pytest.mark.parametrize("env_weight", [0.0, 1.0])
+    def test_an_environment_sampled_or_left_to_the_bsdf(self, studio, env_weight):
+        """An environment with a sampling weight is sampled at the first hit (MIS with the
+        BSDF sample), one of weight 0 only by the BSDF sample: either way path's image."""
+        mi, _ = studio
+        T = mi.ScalarTransform4f
+
+        def scene(kind):
+            return mi.load_dict({
+                "type": "scene", "integrator": {"type": kind, "max_depth": 3},
+                "sensor": {"type": "perspective", "fov": 50.0,
+                           "to_world": T().look_at(origin=[0, -3, 1.5], target=[0, 0, 0], up=[0, 0, 1]),
+                           "film": {"type": "hdrfilm", "width": RES, "height": RES, "rfilter": {"type": "box"}}},
+                "floor": {"type": "rectangle", "to_world": T().scale(2.0),
+                          "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": 0.5}}},
+                "sky": {"type": "constant", "radiance": {"type": "rgb", "value": 0.3}, "sampling_weight": env_weight},
+                "light": {"type": "rectangle", "to_world": T().translate([0.5, 0, 1.0]) @ T().scale(0.3) @
+                          T().rotate([1, 0, 0], 180),
+                          "emitter": {"type": "area", "radiance": {"type": "rgb", "value": 5.0}}},
+            }, parallel=False, optimize=False)
+
+        a = _render(mi, scene("facepath"), 512, 1)
+        b = _render(mi, scene("path"), 512, 2)
+        assert abs(a.mean() / b.mean() - 1) < INTEGRATOR_MEAN_RTOL
+        ba, bb = _blocks(a), _blocks(b)
+        assert (np.abs(ba - bb).mean(-1) / bb.mean(-1)).max() < INTEGRATOR_BLOCK_RTOL
+
+
 class TestNoise:
     def test_less_noise_than_path_at_equal_spp(self, studio):
         mi, scene = studio

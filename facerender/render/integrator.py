@@ -1,4 +1,4 @@
-"""``facepath``: a path tracer that samples every area light at the first hit.
+"""``facepath``: a path tracer that samples every light at the first hit.
 
 Where the noise of a studio frame comes from (measured, ``docs/rendering.md``): nearly all
 of it is the direct light on the skin, and most of that is the *choice* of light. Mitsuba's
@@ -10,10 +10,12 @@ contribution at that point divided by a probability that ignores the point is th
 "light selection" variance.
 
 ``facepath`` removes it where it matters: at the first vertex (what the camera sees,
-98.6 % of the image's light in the studio scene) it takes one sample of *every* area
-light, each with its own shadow ray, combined with the BSDF sample by multiple importance
-sampling (power heuristic, Veach 1997, section 9.2.4); the constant ambient is left to the
-BSDF sample (its sampling weight is 0, so its MIS weight is 1). Later vertices, which carry
+98.6 % of the image's light in the studio scene) it takes one sample of *every* emitter
+with a sampling weight (the area lights, an environment map), each with its own shadow
+ray, combined with the BSDF sample by multiple importance sampling (power heuristic, Veach
+1997, section 9.2.4). An emitter of sampling weight 0 (the scenes' constant ambient, which
+a cosine-weighted BSDF sample finds better than a uniform sphere sample) is left to the
+BSDF sample, whose MIS weight for it is then 1. Later vertices, which carry
 little light here, take one light from the scene's distribution as ``path`` does. Russian
 roulette and the path length follow ``path``: ``max_depth`` (1 = only emitters seen
 directly, 2 = direct light, ...) and ``rr_depth``.
@@ -101,12 +103,13 @@ def _make_class():
             if "hide_emitters" in props and bool(props["hide_emitters"]):
                 raise ValueError("facepath renders emitters seen directly (hide_emitters = false)")
 
-        def _all_lights(self, scene, sampler, si, bsdf, ctx, active):
-            """One sample of every area light, each MIS-weighted against the BSDF."""
+        def _every_light(self, scene, sampler, si, bsdf, ctx, active):
+            """One sample of every emitter with a sampling weight, each MIS-weighted against
+            the BSDF sample."""
             L = mi.Spectrum(0.0)
             for em in scene.emitters():
-                if not mi.has_flag(em.flags(), mi.EmitterFlags.Surface):
-                    continue  # the ambient: left to the BSDF sample
+                if em.sampling_weight() == 0.0:
+                    continue  # left to the BSDF sample (the scenes' constant ambient)
                 ds, weight = em.sample_direction(si, sampler.next_2d(), active)
                 ok = active & (ds.pdf != 0.0)
                 ok &= ~scene.ray_test(si.spawn_ray_to(ds.p), ok)
@@ -126,7 +129,7 @@ def _make_class():
             bsdf = si.bsdf(ray)
             active = valid & (self.max_depth > 1)
             smooth = active & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Smooth)
-            L += self._all_lights(scene, sampler, si, bsdf, ctx, smooth)
+            L += self._every_light(scene, sampler, si, bsdf, ctx, smooth)
             bs, beta = bsdf.sample(ctx, si, sampler.next_1d(), sampler.next_2d(), active)
             beta = mi.Spectrum(dr.select(active, beta, 0.0))
             ray = si.spawn_ray(si.to_world(bs.wo))
@@ -142,10 +145,10 @@ def _make_class():
             while dr.hint(active, max_iterations=self.max_depth, label="facepath"):
                 si = scene.ray_intersect(ray, ray_flags=mi.RayFlags.All, coherent=False, active=active)
                 ds = mi.DirectionSample3f(scene, si=si, ref=prev_si)
-                is_area = mi.has_flag(ds.emitter.flags(), mi.EmitterFlags.Surface)
-                pdf_all = ds.emitter.pdf_direction(prev_si, ds, active & prev_all & is_area & ~prev_delta)
+                sampled = ds.emitter.sampling_weight() > 0.0  # those _every_light sampled
+                pdf_all = ds.emitter.pdf_direction(prev_si, ds, active & prev_all & sampled & ~prev_delta)
                 pdf_one = scene.pdf_emitter_direction(prev_si, ds, active & ~prev_all & ~prev_delta)
-                em_pdf = dr.select(prev_all, dr.select(is_area, pdf_all, 0.0), pdf_one)
+                em_pdf = dr.select(prev_all, dr.select(sampled, pdf_all, 0.0), pdf_one)
                 em_pdf = dr.select(prev_delta, 0.0, em_pdf)
                 L += dr.select(active, beta * mis_weight(prev_pdf, em_pdf) * ds.emitter.eval(si, active), 0.0)
 

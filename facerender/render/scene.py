@@ -179,10 +179,6 @@ def fit_camera(spec: SceneSpec, bounds: np.ndarray, aspect: float = 1.0) -> Came
     return fit(cam["direction"], bounds, up=up, fov=fov, aspect=aspect, margin=float(cam.get("margin", 1.15)))
 
 
-# The face's area as the ambient light's "area" in its sampling weight (mask units^2).
-_AMBIENT_AREA = 2.0
-
-
 def look_at(origin, target, up):
     """``mi.ScalarTransform4f().look_at`` of three points (lists of floats)."""
     import mitsuba as mi
@@ -246,11 +242,12 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
             raise ValueError(f"a part may not be called {name!r}")
         d[name] = shape
     # Emitters are picked in proportion to their sampling_weight: make it their power,
-    # or the weak ones would take as many shadow rays as the key (4x the noise here).
+    # or the weak ones would take as many shadow rays as the key. The constant ambient
+    # gets none: a cosine-weighted BSDF sample finds it better than a uniform sphere
+    # sample (measured, docs/rendering.md), and facepath samples every weighted light.
     if "ambient" in data:
         rad = list(data["ambient"]["radiance"])
-        d["ambient"] = {"type": "constant", "radiance": {"type": "rgb", "value": rad},
-                        "sampling_weight": float(np.mean(rad)) * math.pi * _AMBIENT_AREA}
+        d["ambient"] = {"type": "constant", "radiance": {"type": "rgb", "value": rad}, "sampling_weight": 0.0}
     target_default = tuple(camera.target)
     for i, light in enumerate(data.get("light", [])):
         w, h = light["size"]
