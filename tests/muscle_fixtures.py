@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from facerender.files.au import read_au
-from facerender.muscles import ActionUnit, Affector, Muscle, Rig, Symmetry, Zipper
+from facerender.muscles import ActionUnit, Affector, Hinge, Muscle, Rig, Symmetry, Zipper
 from facerender.paths import data_dir
 from facerender.skin import SplinePatch
 
@@ -71,3 +71,17 @@ def simple_au(name: str, moves, zipmax: float = 0.2, symmetry=Symmetry.OFF) -> A
 
 def thesis_rig_on_flat(ties=()) -> Rig:
     return Rig(flat_patch(ties=ties), tuple(thesis_action_units()))
+
+
+#: A synthetic jaw: the axis along x behind and above the chin rows of the flat mask.
+JAW = Hinge("jaw", (-0.7, 0.6, -0.4), (0.7, 0.6, -0.4), 60.0,
+            tuple((r, c) for r in (10, 11) for c in range(4, 12)) + ((9, 3), (9, 12)),
+            (1.0,) * 16 + (0.4, 0.4))
+
+
+def jaw_au(name: str = "AU26", zipmax: float = 0.15, hinge: Hinge = JAW) -> ActionUnit:
+    """A MEDIAL AU that turns :data:`JAW` over [0, zipmax] and lifts (9, 7) a little."""
+    lift = Muscle((0.0, 0.0, 1.0), 0.2, ((9, 7),))
+    aff = Affector(0.0, zipmax, (hinge, lift), (f"{name}_0.hinge", f"{name}_1.mus"))
+    zipper = Zipper((0.0, 0.0, -1.1), (0.0, 0.0, -0.95), name, (0.0, -0.95), (aff,))
+    return ActionUnit(name, (0.9, 0.3, 0.3), zipmax, Symmetry.MEDIAL, (zipper,))

@@ -55,9 +55,10 @@ class TestZipperBoard:
         zb = ZipperBoard(rig)
         for key in zb.keys():
             zp = rig.zipper(key)
-            zb.set_length(key, 0.1)
+            z = min(0.1, zb.zipmax(key))  # the chapter-3 AUs' strips may be shorter
+            zb.set_length(key, z)
             unit = np.subtract(zp.origin, zp.point) / np.linalg.norm(np.subtract(zp.origin, zp.point))
-            np.testing.assert_allclose(zb.marker(key), np.add(zp.point, 0.1 * unit), atol=RAY_ATOL)
+            np.testing.assert_allclose(zb.marker(key), np.add(zp.point, z * unit), atol=RAY_ATOL)
 
     @pytest.mark.parametrize("theta,phi", [(0, 0), (30, 15), (-50, -20)])
     def test_drag_at_the_marker_gives_its_length(self, rig, theta, phi):

@@ -80,9 +80,13 @@ class TestAppendixFiles:
         assert (au.name, au.symmetry, au.zipmax, len(au.zippers)) == ("AU17", Symmetry.MEDIAL, 0.1, 1)
 
     def test_validate_accepts_every_shipped_file(self, capsys):
-        files = sorted(RIG_DIR.rglob("*.au")) + sorted(RIG_DIR.rglob("*.mus")) + [rig_file("face.file")]
+        files = [*sorted(RIG_DIR.rglob("*.au")), *sorted(RIG_DIR.rglob("*.mus")), *sorted(RIG_DIR.rglob("*.hinge")),
+                 rig_file("face.file")]
         assert cli_main(["validate", *map(str, files)]) == 0
-        assert len(capsys.readouterr().out.splitlines()) == len(files) == 4 + 28 + 1
+        assert len(capsys.readouterr().out.splitlines()) == len(files)
+        # the appendix' four AUs (28 muscle files as printed), every chapter-3 AU, the jaw's hinges
+        assert {f.name for f in files} >= {*THESIS_AUS, "AU1L.mus", "AU12R_3.mus", "au26.au", "AU26_0.hinge"}
+        assert sum(f.suffix == ".au" for f in files) == 20
 
 
 class TestReferences:

@@ -7,7 +7,8 @@ from facerender.errors import InputError
 from facerender.files.mus import format_mus, read_mus, write_mus
 from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
-MUSCLE_FILES = sorted(p.name for p in RIG_DIR.rglob("*.mus"))
+#: The appendix' muscle files, in the thesis AUs' folders (the chapter-3 AUs' are ours).
+MUSCLE_FILES = sorted(p.name for n in (1, 2, 4, 12) for p in (RIG_DIR / f"au{n}").glob("*.mus"))
 
 
 def test_all_printed_muscle_files_ship():

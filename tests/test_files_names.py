@@ -10,10 +10,12 @@ from facerender.paths import default_mask, default_rig
 from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
 
-def test_default_rig_lists_the_mask_and_four_aus():
+def test_default_rig_lists_the_mask_and_every_au():
     names = read_names(default_rig())
     assert names.patch == "../masks/default.spl"
-    assert names.action_units == ("au1/au1.au", "au2/au2.au", "au4/au4.au", "au12/au12.au")
+    assert names.action_units[:3] == ("au1/au1.au", "au2/au2.au", "au4/au4.au")  # the appendix' first
+    assert {f"au{n}/au{n}.au" for n in (12, 6, 7, 9, 10, 11, 13, 14, 15, 16, 17, 20, 26, 27, 38, 39, 44)} \
+        <= set(names.action_units)
     assert names.patch_path().resolve() == default_mask().resolve()
     assert [p.relative_to(RIG_DIR).as_posix() for p in names.au_paths()] == list(names.action_units)
 
@@ -51,7 +53,7 @@ def test_several_names_a_line(tmp_path):
     ("../masks/default.spl\n1\nau1.au\nau2.au\n", 4, "expected 1 AU files, found more: 'au2.au'"),
     ("../masks/default.spl\n2\nau1.au\n4\n", 4, "expected 2 AU files, found 1 (then '4')"),
     ("../masks/default.spl\ntwo\nau1.au\n", 2, "expected an integer for the number of AU files, got 'two'"),
-    ("../masks/default.spl\n1\nau7.au\n", 3, "AU file not found: "),
+    ("../masks/default.spl\n1\nau99.au\n", 3, "AU file not found: "),
     ("../masks/none.spl\n1\nau1.au\n", 1, "spline patch file not found: "),
     ("4\nau1.au\n", 1, "expected the spline patch file name (.spl), got '4'"),
 ])

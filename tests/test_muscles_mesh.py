@@ -126,7 +126,7 @@ class TestOneSide:
     @pytest.mark.parametrize("number", ["1", "2", "4", "12"])
     def test_symmetry_on_mirrors(self, rig, mesh, rest, mirror_pairs, number):
         name = f"AU{number}"
-        aus = [replace(au, symmetry=Symmetry.ON) for au in rig.action_units]
+        aus = [replace(au, symmetry=Symmetry.ON) if au.symmetry == Symmetry.OFF else au for au in rig.action_units]
         on = Rig(rig.mask, aus)
         pose = on.with_length(on.rest_pose(), (name, 0), on.zipmax((name, 0)))
         assert pose[(name, 1)] == pose[(name, 0)]
@@ -139,12 +139,12 @@ class TestOneSide:
 
 class TestMedial:
     def test_one_zipper_moves_the_chin_up_symmetrically(self, rig, mesh, rest, mirror_pairs):
-        au17 = read_au(TEST_DATA / "au17.au", grid=tuple(rig.mask.shape))
-        medial = Rig(rig.mask, (*rig.action_units, au17))
-        assert [k for k in medial.zipper_keys() if k[0] == "AU17"] == [("AU17", 0)]
-        X = mesh.evaluate(medial.control_points(parse_facs("17", medial)))[0]
+        # AU17, the chin raiser: MEDIAL, one zipper (side 0) for both halves of the chin
+        au17 = rig.action_unit("AU17")
+        assert au17.symmetry == Symmetry.MEDIAL and [k for k in rig.zipper_keys() if k[0] == "AU17"] == [("AU17", 0)]
+        X = mesh.evaluate(rig.control_points(parse_facs("17", rig)))[0]
         d = X - rest
-        chin = np.argmin(np.abs(rest[:, 0]) + np.abs(rest[:, 2] - rest[:, 2].min()))  # lowest midline point
+        chin = np.argmin(np.abs(rest[:, 0]) + np.abs(rest[:, 2] + 1.3))  # the chin boss on the midline
         assert d[chin, 2] > APPEARANCE_MIN
         i, j = mirror_pairs
         np.testing.assert_allclose(X[j], X[i] * MIRROR, atol=MESH_MIRROR_ATOL, rtol=0)

@@ -8,30 +8,40 @@ import pytest
 
 from facerender.errors import InputError
 from facerender.files.au import read_au
-from facerender.muscles import Muscle, Rig, Symmetry
-from muscle_fixtures import TEST_DATA, flat_patch, simple_au, thesis_rig_on_flat
+from facerender.muscles import Hinge, Muscle, Rig, Symmetry
+from muscle_fixtures import JAW, TEST_DATA, flat_patch, jaw_au, simple_au, thesis_rig_on_flat
 from tolerances import CONTINUITY_GAIN, CONTINUITY_EPS, DISPLACEMENT_ATOL
 
 UP = (0.0, 0.0, 1.0)
 
 
 def reference_control_points(rig: Rig, pose) -> np.ndarray:
-    """SPEC.md section 4 written as plain loops: the cross-check of the dense version."""
+    """SPEC.md section 4 and both combination rules written as plain loops, one point and
+    one axis at a time: the cross-check of the dense version (docs/muscles.md)."""
     P0 = rig.mask.control_points
     rows, cols = rig.mask.shape
     contributions = {}  # point -> list of per-zipper displacement
+    turns, lines = {}, {}  # point -> list of per-zipper turn (radians); point -> (pivot, unit axis)
     for au in rig.action_units:
         for side, zipper in enumerate(au.zippers):
             z = min(max(pose.get((au.name, side), 0.0), 0.0), au.zipmax)
-            per_point = {}
+            per_point, turned = {}, {}
             for aff in zipper.affectors:
                 c = min(max(z, aff.lmin), aff.lmax) - aff.lmin
                 for mus in aff.muscles:
+                    if isinstance(mus, Hinge):
+                        k = np.subtract(mus.b, mus.a) / np.linalg.norm(np.subtract(mus.b, mus.a))
+                        for p, w in zip(mus.points, mus.weights):
+                            turned[p] = turned.get(p, 0.0) + np.radians(mus.rate) * c * w
+                            lines[p] = (np.array(mus.a), k)
+                        continue
                     u = np.array(mus.direction) / np.linalg.norm(mus.direction)
                     for p in mus.points:
                         per_point[p] = per_point.get(p, np.zeros(3)) + mus.mobility * c * u
             for p, d in per_point.items():
                 contributions.setdefault(p, []).append(d)
+            for p, t in turned.items():
+                turns.setdefault(p, []).append(np.array([t]))
     # tie groups
     group = {(r, c): {(r, c)} for r in range(rows) for c in range(cols)}
     for a, b in rig.mask.ties:
@@ -41,10 +51,35 @@ def reference_control_points(rig: Rig, pose) -> np.ndarray:
     out = P0.copy()
     for r, c in itertools.product(range(rows), range(cols)):
         ds = [d for q in group[(r, c)] for d in contributions.get(q, [])]
-        w = sum(np.linalg.norm(d) for d in ds)
-        if w > 0:
-            out[r, c] = P0[r, c] + sum(np.linalg.norm(d) * d for d in ds) / w
+        out[r, c] = P0[r, c] + (combined(rig.rule, ds) if ds else 0.0)
+        ts = [t for q in group[(r, c)] for t in turns.get(q, [])]
+        if ts:  # a hinge turns the moved point (its group's line: one joint a group)
+            pivot, k = next(lines[q] for q in group[(r, c)] if q in lines)
+            out[r, c] = rotation_matrix(k, combined(rig.rule, ts)[0]) @ (out[r, c] - pivot) + pivot
     return out
+
+
+def combined(rule, ds) -> np.ndarray:
+    """One point's contributions (vectors of any length) combined by ``rule``, by hand."""
+    if rule == "thesis":
+        w = sum(np.linalg.norm(d) for d in ds)
+        return sum(np.linalg.norm(d) * d for d in ds) / w if w > 0 else np.zeros_like(ds[0])
+    d = np.zeros_like(ds[0])
+    for axis in range(len(d)):
+        up = max([0.0] + [x[axis] for x in ds])
+        down = max([0.0] + [-x[axis] for x in ds])
+        if up or down:
+            d[axis] = (up ** 3 - down ** 3) / (up ** 2 + down ** 2)
+    longest = max(np.linalg.norm(x) for x in ds)
+    if np.linalg.norm(d) > longest:
+        d *= longest / np.linalg.norm(d)
+    return d
+
+
+def rotation_matrix(k, t) -> np.ndarray:
+    """The rotation by t about the unit axis k, as a matrix (Rodrigues): the loops' own."""
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(t) * K + (1.0 - np.cos(t)) * K @ K
 
 
 class TestMuscle:
@@ -91,8 +126,10 @@ class TestContraction:
         # (3, 10) is moved by AU1L_1 in both affectors: 0.25 * 0.2 along (-3.5, 0, 0.5)
         np.testing.assert_allclose(d[3, 10], 0.25 * 0.2 * u((-3.5, 0.0, 0.5)), atol=DISPLACEMENT_ATOL)
 
-    def test_matches_loop_reference(self):
-        rig = thesis_rig_on_flat(ties=(((3, 10), (3, 9)), ((4, 7), (4, 8))))
+    @pytest.mark.parametrize("rule", ["dominant", "thesis"])
+    def test_matches_loop_reference(self, rule):
+        base = thesis_rig_on_flat(ties=(((3, 10), (3, 9)), ((4, 7), (4, 8)), ((10, 9), (10, 10))))
+        rig = Rig(base.mask, (*base.action_units, jaw_au()), rule=rule)
         rng = np.random.default_rng(7)
         for _ in range(20):
             pose = {k: float(rng.uniform(0, rig.zipmax(k))) for k in rig.zipper_keys() if rng.random() < 0.7}
@@ -101,12 +138,12 @@ class TestContraction:
 
 
 class TestCombination:
-    """Across AUs: sum(|d| d) / sum(|d|)."""
+    """Across AUs, the thesis rule: sum(|d| d) / sum(|d|)."""
 
-    def rig(self):
+    def rig(self, rule="thesis"):
         a = simple_au("AU90", [(0.0, 0.2, (1.0, 0.0, 0.0), 1.0, ((2, 9),))])
         b = simple_au("AU91", [(0.0, 0.2, UP, 1.0, ((2, 9),))])
-        return Rig(flat_patch(), (a, b))
+        return Rig(flat_patch(), (a, b), rule=rule)
 
     def test_lone_au_has_full_effect(self):
         rig = self.rig()
@@ -130,8 +167,9 @@ class TestCombination:
         after = rig.control_points({("AU90", 0): 0.1, ("AU91", 0): CONTINUITY_EPS})
         assert np.abs(after - before).max() <= CONTINUITY_GAIN * CONTINUITY_EPS
 
-    def test_no_jump_on_the_thesis_rig(self):
-        rig = thesis_rig_on_flat()
+    @pytest.mark.parametrize("rule", ["dominant", "thesis"])
+    def test_no_jump_on_the_thesis_rig(self, rule):
+        rig = replace(thesis_rig_on_flat(), rule=rule)
         base = {("AU1", 0): 0.15, ("AU2", 0): 0.2}
         before = rig.control_points(base)
         for key in (("AU4", 0), ("AU2", 1), ("AU12", 0)):
@@ -151,6 +189,154 @@ class TestCombination:
         np.testing.assert_array_equal(rig.control_points(a), first)
 
 
+class TestDominantRule:
+    """The default rule: axis by axis the largest pull each way, the dominant one softly,
+    no longer than the longest single pull (facerender.muscles.combine)."""
+
+    def rig(self, *moves):
+        aus = [simple_au(f"AU{90 + i}", [(0.0, 0.2, d, 1.0, ((2, 9),))]) for i, d in enumerate(moves)]
+        return Rig(flat_patch(), tuple(aus))
+
+    def moved(self, rig, lengths):
+        pose = {(f"AU{90 + i}", 0): z for i, z in enumerate(lengths)}
+        return (rig.control_points(pose) - rig.mask.control_points)[2, 9]
+
+    def test_is_the_default(self):
+        assert Rig(flat_patch(), ()).rule == "dominant"
+        with pytest.raises(ValueError, match="unknown combination rule"):
+            Rig(flat_patch(), (), rule="sum")
+
+    def test_lone_au_has_full_effect(self):
+        rig = self.rig((1.0, -0.5, 2.0), UP)
+        d = self.moved(rig, [0.1, 0.0])
+        np.testing.assert_allclose(d, 0.1 * np.array([1.0, -0.5, 2.0]) / np.linalg.norm([1.0, -0.5, 2.0]),
+                                   atol=DISPLACEMENT_ATOL)
+
+    def test_same_way_gives_the_largest_not_the_sum(self):
+        d = self.moved(self.rig(UP, UP), [0.1, 0.06])
+        np.testing.assert_allclose(d, [0.0, 0.0, 0.1], atol=DISPLACEMENT_ATOL)
+
+    def test_opposing_the_dominant_one_wins_softly(self):
+        d = self.moved(self.rig(UP, (0.0, 0.0, -1.0)), [0.1, 0.05])
+        np.testing.assert_allclose(d, [0.0, 0.0, (0.1 ** 3 - 0.05 ** 3) / (0.1 ** 2 + 0.05 ** 2)], atol=DISPLACEMENT_ATOL)
+        assert np.abs(self.moved(self.rig(UP, (0.0, 0.0, -1.0)), [0.1, 0.1])).max() <= DISPLACEMENT_ATOL
+
+    def test_different_axes_keep_both_up_to_the_longest_pull(self):
+        # AU1 + AU4 at the inner brow: one pulls up, the other in and down
+        d = self.moved(self.rig(UP, (-1.0, 0.0, -1.0)), [0.2, 0.1])
+        x = -0.1 / np.sqrt(2)
+        z = (0.2 ** 3 - (0.1 / np.sqrt(2)) ** 3) / (0.2 ** 2 + (0.1 / np.sqrt(2)) ** 2)
+        np.testing.assert_allclose(d, [x, 0.0, z], atol=DISPLACEMENT_ATOL)
+        # equal pulls at right angles would make a diagonal longer than either: capped
+        d = self.moved(self.rig(UP, (1.0, 0.0, 0.0)), [0.1, 0.1])
+        np.testing.assert_allclose(d, [0.1 / np.sqrt(2), 0.0, 0.1 / np.sqrt(2)], atol=DISPLACEMENT_ATOL)
+
+    def test_no_axis_goes_past_its_largest_pull(self):
+        rng = np.random.default_rng(3)
+        dirs = [tuple(rng.normal(size=3)) for _ in range(4)]
+        rig = self.rig(*dirs)
+        for _ in range(50):
+            z = rng.uniform(0, 0.2, 4) * (rng.random(4) < 0.8)
+            d = self.moved(rig, z)
+            pulls = np.array([zi * np.array(di) / np.linalg.norm(di) for zi, di in zip(z, dirs)])
+            assert np.all(d <= np.maximum(pulls.max(axis=0), 0) + DISPLACEMENT_ATOL)
+            assert np.all(d >= np.minimum(pulls.min(axis=0), 0) - DISPLACEMENT_ATOL)
+            assert np.linalg.norm(d) <= np.linalg.norm(pulls, axis=1).max() + DISPLACEMENT_ATOL
+
+    def test_continuous_everywhere(self):
+        # no step anywhere along a path through the pose space (a fine sweep of one zipper
+        # while three others hold): the change per step stays proportional to the step
+        rng = np.random.default_rng(5)
+        rig = self.rig(*[tuple(rng.normal(size=3)) for _ in range(4)])
+        held = list(rng.uniform(0, 0.2, 3))
+        zs = np.linspace(0.0, 0.2, 2001)
+        path = np.array([self.moved(rig, [z, *held]) for z in zs])
+        steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
+        assert steps.max() <= CONTINUITY_GAIN * (zs[1] - zs[0])
+
+    def test_no_jump_when_a_second_au_begins(self):
+        rig = self.rig(UP, (-1.0, 0.0, -1.0))
+        before = self.moved(rig, [0.1, 0.0])
+        after = self.moved(rig, [0.1, CONTINUITY_EPS])
+        assert np.abs(after - before).max() <= CONTINUITY_GAIN * CONTINUITY_EPS
+
+    def test_path_independent(self):
+        rig = replace(thesis_rig_on_flat(), rule="dominant")
+        a = {("AU1", 0): 0.2, ("AU4", 0): 0.1, ("AU2", 0): 0.15}
+        first = rig.control_points(a)
+        for other in ({("AU12", 0): 0.2}, {("AU4", 0): 0.18, ("AU1", 1): 0.05}, {}):
+            rig.control_points(other)
+            np.testing.assert_array_equal(rig.control_points(a), first)
+
+
+class TestHinge:
+    """The jaw: points turn about the hinge axis by radians(rate) * c * weight."""
+
+    def rig(self, *extra):
+        return Rig(flat_patch(), (jaw_au(), *extra))
+
+    def test_points_turn_on_an_arc(self):
+        rig = self.rig()
+        z = 0.1
+        P = rig.control_points({("AU26", 0): z})
+        P0 = rig.mask.control_points
+        k = np.array([1.0, 0.0, 0.0])
+        for (r, c), w in zip(JAW.points, JAW.weights):
+            want = rotation_matrix(k, np.radians(JAW.rate) * z * w) @ (P0[r, c] - JAW.a) + JAW.a
+            np.testing.assert_allclose(P[r, c], want, atol=DISPLACEMENT_ATOL)
+            # the distance from the axis is kept: an arc, not a translation
+            rho = lambda X: np.hypot(X[1] - JAW.a[1], X[2] - JAW.a[2])
+            assert rho(P[r, c]) == pytest.approx(rho(P0[r, c]), abs=DISPLACEMENT_ATOL)
+        chin = P[11, 7] - P0[11, 7]
+        assert chin[2] < 0 and chin[1] > 0  # the chin goes down and back
+
+    def test_muscles_move_the_skin_the_jaw_then_turns_it(self):
+        rig = self.rig()
+        d = rig.control_points({("AU26", 0): 0.1}) - rig.mask.control_points
+        np.testing.assert_allclose(d[9, 7], [0.0, 0.0, 0.2 * 0.1], atol=DISPLACEMENT_ATOL)  # not on the jaw
+        # a chin raiser on the jaw: it raises the chin, and the jaw carries the raised chin
+        chin = simple_au("AU17", [(0.0, 0.07, UP, 1.0, ((11, 7),))], zipmax=0.07, symmetry=Symmetry.MEDIAL)
+        rig = self.rig(chin)
+        P = rig.control_points({("AU26", 0): 0.1, ("AU17", 0): 0.07})
+        raised = rig.mask.control_points[11, 7] + [0.0, 0.0, 0.07]
+        k = np.array([1.0, 0.0, 0.0])
+        want = rotation_matrix(k, np.radians(JAW.rate) * 0.1) @ (raised - JAW.a) + JAW.a
+        np.testing.assert_allclose(P[11, 7], want, atol=DISPLACEMENT_ATOL)
+
+    def test_joint_pose_turns_rigid_parts_with_the_chin(self):
+        rig = self.rig()
+        (jaw,) = rig.joints({("AU26", 0): 0.1}).values()
+        assert jaw.name == "jaw" and jaw.angle == pytest.approx(np.radians(JAW.rate) * 0.1)
+        P0, P = rig.mask.control_points, rig.control_points({("AU26", 0): 0.1})
+        np.testing.assert_allclose(jaw.apply(P0[11:12, 7]), P[11:12, 7], atol=DISPLACEMENT_ATOL)
+        assert rig.joints({})["jaw"].angle == 0.0
+
+    def test_two_jaw_aus_combine_their_turns_by_the_rule(self):
+        wide = jaw_au("AU27", 0.25)
+        rig = self.rig(wide)
+        t26, t27 = np.radians(JAW.rate) * 0.1, np.radians(JAW.rate) * 0.2
+        both = rig.joints({("AU26", 0): 0.1, ("AU27", 0): 0.2})["jaw"].angle
+        assert both == pytest.approx(max(t26, t27))  # one way: the larger (dominant)
+        thesis = replace(rig, rule="thesis").joints({("AU26", 0): 0.1, ("AU27", 0): 0.2})["jaw"].angle
+        assert thesis == pytest.approx((t26 ** 2 + t27 ** 2) / (t26 + t27))
+
+    def test_one_joint_one_axis(self):
+        other = Hinge("jaw", (-0.7, 0.6, -0.5), (0.7, 0.6, -0.5), 60.0, ((11, 7),), (1.0,))
+        with pytest.raises(InputError, match="share one axis"):
+            self.rig(jaw_au("AU27", 0.25, other))
+
+    def test_rest_is_exact(self):
+        rig = self.rig()
+        np.testing.assert_array_equal(rig.control_points({("AU26", 0): 0.0}), rig.mask.control_points)
+
+    @pytest.mark.parametrize("bad", [dict(weights=(0.0,)), dict(weights=(1.5,)), dict(b=(-0.7, 0.6, -0.4)),
+                                     dict(points=((1, 1), (1, 1)), weights=(1.0, 1.0)), dict(joint="two words")])
+    def test_values_checked(self, bad):
+        kw = dict(joint="jaw", a=(-0.7, 0.6, -0.4), b=(0.7, 0.6, -0.4), rate=60.0, points=((11, 7),), weights=(1.0,))
+        with pytest.raises(ValueError):
+            Hinge(**{**kw, **bad})
+
+
 class TestTies:
     TIES = (((5, 10), (5, 9)), ((8, 10), (8, 9)))
 
@@ -164,7 +350,7 @@ class TestTies:
     def test_group_combines_by_the_rule(self):
         a = simple_au("AU90", [(0.0, 0.2, (1.0, 0.0, 0.0), 1.0, ((5, 10),))])
         b = simple_au("AU91", [(0.0, 0.2, UP, 1.0, ((5, 9),))])
-        rig = Rig(flat_patch(ties=self.TIES), (a, b))
+        rig = Rig(flat_patch(ties=self.TIES), (a, b), rule="thesis")
         P = rig.control_points({("AU90", 0): 0.1, ("AU91", 0): 0.1})
         np.testing.assert_array_equal(P[5, 10], P[5, 9])
         np.testing.assert_allclose(P[5, 9] - rig.mask.control_points[5, 9], [0.05, 0, 0.05], atol=DISPLACEMENT_ATOL)

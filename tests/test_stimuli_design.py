@@ -109,9 +109,12 @@ class TestBadDesigns:
         assert what in err.value.message
 
     def test_an_au_the_rig_lacks_names_the_factor_line(self, tmp_path, rig):
+        from facerender.muscles import Rig
+
         p = design(tmp_path, "[factors]\naus = [1]\nemotions = ['sadness']\n")
+        without_15 = Rig(rig.mask, [au for au in rig.action_units if au.name != "AU15"])
         with pytest.raises(InputError) as err:
-            check_design(read_design(p), rig)
+            check_design(read_design(p), without_15)
         assert err.value.line == 3 and "unknown AU 15" in err.value.message and "AU12" in err.value.message
 
 

@@ -82,3 +82,23 @@ ADAPTIVE_COVERAGE_ATOL = 2 / 64
 ADAPTIVE_FLIP_MAX = 0.01
 # The fundamental-form curvature against II/I over 720 directions (finite differences).
 CURVATURE_RTOL = 1e-3
+
+# --- the chapter-3 AUs (tests/test_aus_*.py) -----------------------------------------
+# A landmark "moves" when it moves at least this far (mask units: 1 mm on a life-size face,
+# METERS_PER_UNIT 0.1); the nostrils, 0.045 wide, by at least NOSTRIL_MIN.
+AU_MOVE_MIN = 0.01
+NOSTRIL_MIN = 0.004
+# A pull "horizontal": its vertical part at most this fraction of its horizontal part.
+HORIZONTAL_SLOPE = 0.25
+# A left-only AU that pulls the innermost column (8, beside the midline: AU16's lower lip,
+# AU1 and AU4's inner brow) moves a right landmark that column's B-spline support reaches by
+# at most this fraction of its left twin's move (L16: 7 %); a landmark no left column reaches
+# stays exactly still.
+MIDLINE_LEAK = 0.08
+# The jaw turns the mask's lower border rigidly: its distance from the hinge axis holds to this.
+ARC_ATOL = 1e-9
+# Combinations keep each AU's visible part: at least this fraction of it alone (1+4's
+# raise of the inner brow: 0.40, the issue's; the draw toward the midline and every other
+# pair's part: 0.50).
+KEEP_1_4_RAISE = 0.40
+KEEP_PART = 0.50

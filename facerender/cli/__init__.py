@@ -21,7 +21,7 @@ from ..jobs.cluster import ClusterError
 __all__ = ["main", "COMMANDS"]
 
 # Order is the order of `facerender --help`.
-COMMANDS = ("render", "pose", "export", "import-au", "timeline", "stimuli", "edit", "compare", "regress", "validate",
+COMMANDS = ("render", "pose", "aus", "export", "import-au", "timeline", "stimuli", "edit", "compare", "regress", "validate",
             "mask", "info")
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..errors import InputError
 
-__all__ = ["parse_res", "parse_frames", "load_face"]
+__all__ = ["parse_res", "parse_frames", "load_face", "add_combine_argument"]
 
 
 def parse_res(text: str) -> tuple[int, int]:
@@ -49,11 +49,22 @@ def parse_frames(text: str | None, count: int) -> range:
     return range(lo, hi + 1)
 
 
-def load_face(rig_path=None, density: int | None = None):
-    """The :class:`facerender.face.Face` of ``--rig`` (default the bundled rig)."""
+def add_combine_argument(p) -> None:
+    """``--combine RULE``: how different AUs' pulls on one point combine (docs/muscles.md)."""
+    from ..muscles.combine import DEFAULT_RULE, RULES
+
+    p.add_argument("--combine", choices=RULES, default=DEFAULT_RULE, metavar="RULE",
+                   help=f"how AUs pulling one point combine: {' or '.join(RULES)} (the thesis' magnitude-weighted "
+                        f"average); default {DEFAULT_RULE}")
+
+
+def load_face(rig_path=None, density: int | None = None, rule: str | None = None):
+    """The :class:`facerender.face.Face` of ``--rig`` (default the bundled rig), its AUs
+    combined by ``rule`` (``--combine``; default the rig's default)."""
     from ..face import Face
     from ..files.rig import load_rig
+    from ..muscles.combine import DEFAULT_RULE
 
     if rig_path is not None and not rig_path.is_file():
         raise InputError("rig name file not found", rig_path)
-    return Face(load_rig(rig_path), density)
+    return Face(load_rig(rig_path, rule or DEFAULT_RULE), density)

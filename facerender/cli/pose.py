@@ -4,19 +4,26 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import InputError
+import sys
 
-HELP = "one pose in FACS notation ('neutral', '1+2', 'L12', '4B') as .obj/.ply mesh or .exr/.png still"
+from ..errors import InputError
+from ..muscles.emotions import PROTOTYPES, left_out
+from .options import add_combine_argument
+
+HELP = ("one pose in FACS notation ('neutral', '1+2', 'L12', '4B', 'happiness') as .obj/.ply mesh or .exr/.png "
+        "still")
 
 _STILLS = (".exr", ".png")
 
 
 def add_arguments(p):
-    p.add_argument("expr", metavar="EXPR", help="FACS notation: neutral, 1+2+4, L12, R12C, 1B+4E")
+    p.add_argument("expr", metavar="EXPR", help="FACS notation: neutral, 1+2+4, L12, R12C, 1B+4E, or an emotion "
+                                                "(happiness, sadness, surprise, fear, anger, disgust, contempt)")
     p.add_argument("--out", type=Path, required=True, help="FILE.obj, FILE.ply (mesh) or FILE.exr, FILE.png (still)")
     p.add_argument("--rig", type=Path, metavar="NAMEFILE", help="the rig's .file (default: the bundled rig)")
     p.add_argument("--density", type=int, default=None, metavar="N", help="mesh vertices, about (default 45000)")
     p.add_argument("--control-points", type=Path, metavar="FILE.json", help="also write the control grid as JSON")
+    add_combine_argument(p)
     g = p.add_argument_group("still options (.exr, .png)")
     g.add_argument("--scene", default="studio", metavar="NAME|PATH", help="studio (default), facs, or a .toml scene")
     g.add_argument("--res", default="512x512", metavar="WxH")
@@ -48,8 +55,11 @@ def run(args) -> int:
         aovs = tuple(a for a in (args.aov or "").split(",") if a)
         settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, scene=args.scene, aovs=aovs,
                                   variant=args.variant, density=density)
-    face = load_face(args.rig, density)
+    face = load_face(args.rig, density, args.combine)
     pose = face.pose(args.expr)
+    for emotion, term in left_out(args.expr, face.rig):
+        print(f"facerender pose: {emotion} is {PROTOTYPES[emotion]}; this rig has no AU{term.number}, so "
+              f"{term.text} is left out (it comes with the lids and lips)", file=sys.stderr)
     if args.control_points:
         write_control_points(args.control_points, face.rig.control_points(pose))
     if suffix in MESH_FORMATS:

@@ -36,6 +36,9 @@ def add_arguments(p):
     p.add_argument("--variant", metavar="NAME", help="Mitsuba variant (default llvm_ad_rgb, else scalar_rgb)")
     p.add_argument("--no-preview", action="store_true", help="no PNGs, contact sheet or MP4")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    from .options import add_combine_argument
+
+    add_combine_argument(p)
     add_track_arguments(p)
     from .cluster_options import add_cluster_arguments
 
@@ -93,7 +96,7 @@ def run(args) -> int:
         from ..render import setup
 
         setup(settings.variant)  # an unusable --variant fails before the rig is read
-    face = load_face(args.rig, settings.density)
+    face = load_face(args.rig, settings.density, args.combine)
     timeline = Timeline(script_from_args(args.script, face.rig, args), face.rig)
     frames = parse_frames(args.frames, len(timeline))
     result = render_frames(face, timeline, args.out, settings=settings, frames=frames, fmt=args.format,

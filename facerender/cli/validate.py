@@ -12,9 +12,9 @@ from pathlib import Path
 
 from ..errors import InputError
 
-HELP = "check .spl, .au, .mus, .file and .scr files with the loaders' own checks; print FILE:LINE: what was expected"
+HELP = "check .spl, .au, .mus, .hinge, .file and .scr files with the loaders' own checks; print FILE:LINE: what was expected"
 
-SUFFIXES = (".spl", ".au", ".mus", ".file", ".scr")
+SUFFIXES = (".spl", ".au", ".mus", ".hinge", ".file", ".scr")
 
 
 def add_arguments(p):
@@ -38,6 +38,10 @@ def read_any(path: Path, rig_path: Path | None = None):
         from ..files.mus import read_mus
 
         return read_mus(path)
+    if suffix == ".hinge":
+        from ..files.hinge import read_hinge
+
+        return read_hinge(path)
     if suffix == ".file":
         from ..files.rig import load_rig
 

@@ -67,7 +67,7 @@ class FaceShape:
 
 def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
-    eye the mask seats, and a dark card behind every other opening."""
+    eye the mask seats, and a dark cup behind every other opening."""
     skin = SkinPart(rig.mask, density)
     return [skin, *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
 
@@ -143,7 +143,8 @@ class Face:
         if pose is None or isinstance(pose, str):
             pose = self.pose(pose)
         with np.errstate(all="ignore"):  # overflow is caught below, by what it gives
-            frame = Frame(dict(pose), self.rig.control_points(pose), {})
+            joints = self.rig.joints(pose) if hasattr(self.rig, "joints") else {}
+            frame = Frame(dict(pose), self.rig.control_points(pose), {}, joints)
             self._check(pose, check_finite, frame.control_points, "the control points", bound=MAX_GEOMETRY)
             for part in self.parts:
                 frame.shapes[part.name] = part.shape(frame)

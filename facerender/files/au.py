@@ -26,9 +26,12 @@ Then, for each side (left first; one side only for MEDIAL)::
         mus_file          num_mus muscle file names
 
 Muscle file names resolve against the folder of the .au file, a leading ``data/``
-dropped (:func:`facerender.files.tokens.resolve_reference`). Pulled to zipmax, one zipper
-may move a control point by at most :data:`facerender.limits.MAX_REACH` (its affectors'
-ranges times their muscles' mobilities).
+dropped (:func:`facerender.files.tokens.resolve_reference`). A name ending in
+``.hinge`` names a hinge (our affector kind for the jaw, :mod:`facerender.files.hinge`)
+in a muscle's place; the thesis' files name only ``.mus`` files and read as before.
+Pulled to zipmax, one zipper may move a control point by at most
+:data:`facerender.limits.MAX_REACH` (its affectors' ranges times their muscles'
+mobilities; a hinge's arc, its turn times the point's distance from the axis).
 
 Which head a file has is decided by its shape. In the four-line head the value after
 ``num_aff`` starts a line of three (the origin vector); in the five-line head the three
@@ -48,7 +51,8 @@ import numpy as np
 from ..atomic import write_text
 from ..errors import shorten
 from ..limits import MAX_COORDINATE, MAX_REACH
-from ..muscles.model import ActionUnit, Affector, Symmetry, Zipper
+from ..muscles.model import ActionUnit, Affector, Hinge, Symmetry, Zipper
+from .hinge import HINGE_SUFFIX, format_hinge, parse_hinge
 from .mus import THESIS_GRID, format_mus, parse_mus
 from .tokens import Tokens, format_float, is_integer, is_number, number_text, resolve_reference
 
@@ -138,6 +142,8 @@ def _check_reach(tok: Tokens, where: str, affectors, lines) -> None:
     for a, aff in enumerate(affectors):
         pull: dict = {}
         for mus in aff.muscles:
+            if isinstance(mus, Hinge):  # a turn of at most MAX_HINGE_DEGREES (parse_hinge)
+                continue
             for rc in mus.points:
                 pull[rc] = pull.get(rc, 0.0) + mus.mobility * mus.unit
         for rc, v in pull.items():
@@ -174,7 +180,10 @@ def _read_side(tok, path, side, zipmax, num_aff, grid, cache) -> Zipper:
         for m in range(num_mus):
             ref, target = tok.reference(path.parent, "muscle file", num_mus, m, f" for the {what}")
             if target not in cache:
-                cache[target] = parse_mus(Tokens(target, "muscle file"), grid)
+                if target.suffix.lower() == HINGE_SUFFIX:
+                    cache[target] = parse_hinge(Tokens(target, "hinge file"), grid, zipmax)
+                else:
+                    cache[target] = parse_mus(Tokens(target, "muscle file"), grid)
             files.append(ref)
             muscles.append(cache[target])
         affectors.append(Affector(lmin, lmax, tuple(muscles), tuple(files)))
@@ -207,8 +216,10 @@ def write_au(path: str | Path, au: ActionUnit, muscles: bool = True) -> None:
             for aff in zipper.affectors:
                 for ref, mus in zip(aff.files, aff.muscles):
                     target = resolve_reference(path.parent, ref)
+                    if isinstance(mus, Hinge) != (target.suffix.lower() == HINGE_SUFFIX):
+                        raise ValueError(f"{au.name}: {ref!r} must end in {HINGE_SUFFIX} exactly when it holds a hinge")
                     if written.setdefault(target, mus) != mus:
                         raise ValueError(f"{au.name}: two different muscles would be written to {target}")
         for target, mus in written.items():
-            write_text(target, format_mus(mus))
+            write_text(target, format_hinge(mus) if isinstance(mus, Hinge) else format_mus(mus))
     write_text(path, format_au(au))

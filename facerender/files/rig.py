@@ -1,4 +1,4 @@
-"""Loading a rig from its files: the name file, its mask and its Action Units.
+"""Loading a rig from its files (the name file, its mask and its Action Units), and saving an AU into one.
 
 Files read and write the model's types; this is the one place a whole rig is read, so
 the model itself never imports ``facerender.files``.
@@ -9,15 +9,16 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import InputError
+from ..muscles.combine import DEFAULT_RULE, RULES
 from ..muscles.rig import Rig
-from .au import read_au
-from .names import read_names
+from .au import read_au, write_au
+from .names import NameFile, read_names, write_names
 from .spl import read_spl
 
-__all__ = ["load_rig"]
+__all__ = ["load_rig", "save_au"]
 
 
-def load_rig(namefile: str | Path | None = None) -> Rig:
+def load_rig(namefile: str | Path | None = None, rule: str = DEFAULT_RULE) -> Rig:
     """The rig a name file lists: its .spl mask and its .au files (with their muscles).
 
     Parameters
@@ -25,6 +26,9 @@ def load_rig(namefile: str | Path | None = None) -> Rig:
     namefile : str or Path, optional
         A ``.file``; by default :func:`facerender.paths.default_rig` (the default mask and
         every bundled AU). Every command uses this unless given ``--rig``.
+    rule : str
+        How different AUs' pulls on one point combine (:mod:`facerender.muscles.combine`):
+        ``"dominant"`` (default) or ``"thesis"``.
 
     Raises
     ------
@@ -33,6 +37,8 @@ def load_rig(namefile: str | Path | None = None) -> Rig:
     """
     from ..paths import default_rig
 
+    if rule not in RULES:
+        raise InputError(f"unknown combination rule {rule!r}; expected one of {', '.join(RULES)}")
     path = Path(namefile) if namefile is not None else default_rig()
     names = read_names(path)
     mask = read_spl(names.patch_path())
@@ -42,4 +48,40 @@ def load_rig(namefile: str | Path | None = None) -> Rig:
         if au.name in seen:
             raise InputError(f"{au.name} is defined twice, in {seen[au.name]} and {p}", path)
         seen[au.name] = p
-    return Rig(mask, tuple(action_units), path)
+    return Rig(mask, tuple(action_units), path, rule)
+
+
+def save_au(au, namefile: str | Path) -> Path:
+    """Write ``au`` into a rig: its own folder beside ``namefile`` (``au26/au26.au`` and its
+    muscle and hinge files, the layout of data/rig/), listed in ``namefile`` in place of
+    the file that defined an AU of its name, or added at the end.
+
+    What the Action Unit editor saves; :func:`load_rig` of ``namefile`` then has the AU
+    and ``facerender validate`` accepts every file written. Writes are atomic.
+
+    Returns
+    -------
+    Path
+        The .au file written.
+
+    Raises
+    ------
+    InputError
+        The name file cannot be read (or an AU it names).
+    """
+    namefile = Path(namefile)
+    names = read_names(namefile)
+    stem = au.name.lower()
+    target = namefile.parent / stem / f"{stem}.au"
+    ref = f"{stem}/{stem}.au"
+    refs = list(names.action_units)
+    grid = tuple(read_spl(names.patch_path()).shape)
+    for i, path in enumerate(names.au_paths()):
+        if read_au(path, grid=grid).name == au.name:
+            refs[i] = ref
+            break
+    else:
+        refs.append(ref)
+    write_au(target, au)
+    write_names(namefile, NameFile(names.patch, tuple(refs), names.folder))
+    return target

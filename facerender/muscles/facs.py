@@ -4,7 +4,8 @@ A term is ``[L|R]<AU number>[A-E]`` (an ``AU`` before the number is allowed, cas
 not matter): ``L``/``R`` pulls the left (side 0) / right (side 1) zipper only, no prefix
 pulls every zipper of the AU; the intensity letter sets the length as a fraction of the
 AU's zipmax, A-E = 15, 30, 55, 85, 100 % (the levels HapFACS uses), and a bare number
-means E. ``"neutral"`` or ``"0"`` is the rest face.
+means E. ``"neutral"`` or ``"0"`` is the rest face. An emotion's name (``happiness``,
+:mod:`facerender.muscles.emotions`) stands for its prototype's terms.
 
 Asking one side of an AU whose symmetry is ON, or a side of a MEDIAL AU, is an
 InputError: the rig cannot do what the notation says.
@@ -21,6 +22,7 @@ from typing import Mapping
 from dataclasses import dataclass
 
 from ..errors import InputError
+from .emotions import PROTOTYPES, expand, is_emotion
 from .model import Symmetry
 
 __all__ = ["Term", "parse_terms", "parse_facs", "format_facs", "INTENSITY"]
@@ -37,13 +39,17 @@ class Term:
     """One term of a FACS expression: ``"L12B"`` -> side ``"L"``, number 12, level ``"B"``.
 
     ``side`` is ``"L"``, ``"R"`` or None (every zipper of the AU); ``level`` A-E, or None
-    when the term has no letter (which means E).
+    when the term has no letter (which means E). A term of an emotion's prototype names
+    the ``emotion``; its lid and lip terms are ``optional``
+    (:data:`facerender.muscles.emotions.PART_AUS`).
     """
 
     text: str
     side: str | None
     number: int
     level: str | None
+    emotion: str | None = None  # the emotion prototype the term comes from
+    optional: bool = False  # a lid or lip term of a prototype: left out when the rig lacks it
 
     @property
     def fraction(self) -> float:
@@ -76,10 +82,13 @@ def parse_terms(expr: str) -> list[Term]:
         term = raw.strip()
         if term.lower() in _NEUTRAL:
             raise InputError(f"{term!r} in FACS expression {_short(expr)}: neutral ('0') stands alone")
+        if is_emotion(term):
+            terms += expand(term)
+            continue
         m = _TERM.fullmatch(term)
         if m is None:
             raise InputError(f"{_short(term)} in FACS expression {_short(expr)}: expected [L|R]<AU number>[A-E], "
-                             "e.g. 'L12B'")
+                             f"e.g. 'L12B', or an emotion ({', '.join(PROTOTYPES)})")
         terms.append(Term(term, m["side"].upper() if m["side"] else None, int(m["number"]),
                           m["level"].upper() if m["level"] else None))
     return terms
@@ -97,7 +106,9 @@ def parse_facs(expr: str, rig) -> dict:
     Parameters
     ----------
     expr : str
-        ``"1+2+4"``, ``"L12"``, ``"R12C"``, ``"1B+2B+4D"``, ``"neutral"`` / ``"0"``.
+        ``"1+2+4"``, ``"L12"``, ``"R12C"``, ``"1B+2B+4D"``, ``"neutral"`` / ``"0"``, an
+        emotion (``"happiness"``, ``"sadness+L12"``): its prototype's lid and lip terms
+        are left out when the rig lacks their AU (:func:`~facerender.muscles.emotions.left_out`).
     rig : facerender.muscles.Rig
 
     Returns
@@ -115,10 +126,13 @@ def parse_facs(expr: str, rig) -> dict:
     named: dict = {}
     for term in parse_terms(expr):
         name = f"AU{term.number}"
+        if term.optional and name not in rig.units.au_names():
+            continue  # a lid or lip term of an emotion the rig cannot make yet (emotions.left_out)
         try:
             au = rig.action_unit(name)
         except InputError:
-            raise InputError(f"unknown AU {term.number} in FACS expression {_short(expr)}; "
+            of = f" (in {term.emotion}: {PROTOTYPES[term.emotion]})" if term.emotion else ""
+            raise InputError(f"unknown AU {term.number} in FACS expression {_short(expr)}{of}; "
                              f"this rig has {', '.join(rig.au_names())}") from None
         if term.side is not None and au.symmetry == Symmetry.MEDIAL:
             raise InputError(f"{term.text!r}: {name} is MEDIAL (one zipper); write it without L or R")
@@ -130,7 +144,7 @@ def parse_facs(expr: str, rig) -> dict:
             key = (name, s)
             if key in named:
                 raise InputError(f"{term.text!r}: {name} side {s} is already given by {named[key]!r} in {_short(expr)}")
-            named[key] = term.text
+            named[key] = term.emotion or term.text
             pose[key] = term.fraction * au.zipmax
     return pose
 

@@ -42,12 +42,13 @@ import numpy as np
 from ..errors import InputError
 from ..limits import MIN_DIRECTION
 
-__all__ = ["Symmetry", "Muscle", "Affector", "Zipper", "ActionUnit", "ActionUnits", "ZipperKey", "side_name",
-           "key_text"]
+__all__ = ["Symmetry", "Muscle", "Hinge", "Affector", "Zipper", "ActionUnit", "ActionUnits", "ZipperKey",
+           "side_name", "key_text"]
 
 ZipperKey = tuple  # (au_name: str, side: int); side 0 = left, 1 = right
 
 MAX_MUSCLE_POINTS = 10  # Muscle.pts[10] in face.h
+MAX_HINGE_DEGREES = 90.0  # the most a hinge may turn a point (a jaw opens about 30 degrees)
 
 
 class Symmetry(enum.IntEnum):
@@ -107,6 +108,88 @@ class Muscle:
 
 
 @dataclass(frozen=True)
+class Hinge:
+    """A rotation about an axis: the jaw (our affector kind beside the thesis' Muscle).
+
+    The thesis predicts that jaw rotation "will work correctly with this model" (section
+    7.5, after Nahas et al.: "both kinds of actions could be reproduced by a movement of
+    control points"). A hinge turns each of its control points about the axis through
+    ``a`` and ``b`` by ``radians(rate) * c * weight`` for the affector's contraction ``c``:
+    points of weight 1 ride the jaw rigidly (the chin), smaller weights fade the turn out
+    up the cheeks. Positive angles turn by the right-hand rule about ``b - a``.
+
+    Attributes
+    ----------
+    joint : str
+        The joint's name (``"jaw"``); hinges of one name share one axis, and a rigid part
+        (the lower teeth) turns with :meth:`facerender.muscles.Rig.joints`.
+    a, b : (3,) tuple of float
+        Two points on the axis (the right and left jaw joints), mask units, distinct.
+    rate : float
+        Degrees of turn per unit of contraction (per mask unit of zipper length).
+    points : tuple of (row, col)
+        The control points it turns, each once.
+    weights : tuple of float
+        One fall-off weight per point, in (0, 1].
+    """
+
+    joint: str
+    a: tuple
+    b: tuple
+    rate: float
+    points: tuple
+    weights: tuple
+
+    def __post_init__(self):
+        object.__setattr__(self, "a", tuple(float(x) for x in self.a))
+        object.__setattr__(self, "b", tuple(float(x) for x in self.b))
+        object.__setattr__(self, "rate", float(self.rate))
+        object.__setattr__(self, "points", tuple((int(r), int(c)) for r, c in self.points))
+        object.__setattr__(self, "weights", tuple(float(w) for w in self.weights))
+        if not self.joint or any(ch.isspace() for ch in self.joint):
+            raise ValueError(f"a hinge's joint name is one word, got {self.joint!r}")
+        if len(self.a) != 3 or len(self.b) != 3 or not all(math.isfinite(x) for x in self.a + self.b):
+            raise ValueError("a hinge's axis is two points of 3 finite floats")
+        if self.a == self.b:
+            raise ValueError("a hinge's axis needs two distinct points")
+        if not math.isfinite(self.rate):
+            raise ValueError(f"a hinge's rate must be finite, got {self.rate}")
+        if not self.points or len(self.weights) != len(self.points):
+            raise ValueError("a hinge turns at least one point, with one weight each")
+        if len(set(self.points)) != len(self.points):
+            raise ValueError("a hinge lists each point once")
+        if not all(0.0 < w <= 1.0 for w in self.weights):
+            raise ValueError(f"hinge weights lie in (0, 1], got {self.weights}")
+
+    @property
+    def axis(self) -> np.ndarray:
+        """(3,) float64: the unit axis, ``unit(b - a)``."""
+        return _unit(np.subtract(self.b, self.a))
+
+    def turn(self, points: np.ndarray, angles) -> np.ndarray:
+        """(N, 3) float64: ``points`` (N, 3) turned about the axis by ``angles`` (radians,
+        scalar or (N,)): Rodrigues' rotation formula."""
+        return rotate(points, self.a, self.axis, angles)
+
+
+def rotate(points, pivot, axis, angles) -> np.ndarray:
+    """(N, 3) float64: ``points`` turned about the line through ``pivot`` along the unit
+    ``axis`` by ``angles`` (radians; scalar or (N,)), by Rodrigues' formula
+    ``q cos t + (k x q) sin t + k (k . q)(1 - cos t)`` with ``q = p - pivot``. ``pivot``
+    and ``axis`` are (3,), or (N, 3) for one line a point.
+
+    >>> rotate([[0.0, 1.0, 0.0]], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], np.pi / 2).round(12).tolist()
+    [[0.0, 0.0, 1.0]]
+    """
+    pivot = np.asarray(pivot, dtype=np.float64)
+    q = np.atleast_2d(np.asarray(points, dtype=np.float64)) - pivot
+    k = np.broadcast_to(np.asarray(axis, dtype=np.float64), q.shape)
+    t = np.broadcast_to(np.asarray(angles, dtype=np.float64), q.shape[:1])[:, None]
+    along = (q * k).sum(axis=1, keepdims=True) * k
+    return pivot + along + (q - along) * np.cos(t) + np.cross(k, q) * np.sin(t)
+
+
+@dataclass(frozen=True)
 class Affector:
     """A bundle of muscles active while the zipper is between lmin and lmax.
 
@@ -114,10 +197,11 @@ class Affector:
     ----------
     lmin, lmax : float
         The active range of the zipper length, ``0 <= lmin <= lmax``.
-    muscles : tuple of Muscle
+    muscles : tuple of Muscle or Hinge
+        The thesis' vector muscles, and our hinges (the jaw), acting in unison.
     files : tuple of str
-        The muscle files as the .au file names them (``"data/AU1L_0.mus"``), one per
-        muscle; kept so a written .au names the same files.
+        The muscle (and hinge) files as the .au file names them (``"data/AU1L_0.mus"``),
+        one per muscle; kept so a written .au names the same files.
     """
 
     lmin: float
@@ -234,6 +318,18 @@ class ActionUnit:
 
     def keys(self) -> list:
         return [(self.name, s) for s in self.sides]
+
+    def strands(self):
+        """Every (side, affector, Muscle or Hinge) of the AU, in file order."""
+        return [(s, aff, m) for s, z in enumerate(self.zippers) for aff in z.affectors for m in aff.muscles]
+
+    def hinges(self) -> list:
+        """The AU's hinges (each once, in file order)."""
+        out = []
+        for _, _, m in self.strands():
+            if isinstance(m, Hinge) and m not in out:
+                out.append(m)
+        return out
 
 
 class ActionUnits:

@@ -11,7 +11,7 @@
     [factors]
     aus = [1, 2, 4]            # single AUs ...
     facs = ["1+2", "4+L12"]    # ... and/or FACS expressions ...
-    emotions = ["sadness"]     # ... and/or emotion prototypes (stimuli.emotions)
+    emotions = ["sadness"]     # ... and/or emotion prototypes (muscles.emotions)
     intensities = ["C", "E"]   # A-E, for every term without its own letter (default ["E"])
     sides = ["L", "R"]         # L, R, both: for every term without its own side (default ["both"])
     views = ["front", 30]      # front (0), left (30), right (-30) or a yaw in degrees (default ["front"])
@@ -50,7 +50,7 @@ from ..files.tomlfile import TomlFile
 from ..muscles.facs import INTENSITY, parse_terms
 from ..skin.conform import RANGES, Conformation
 from ..timing import POSED, Phases
-from .emotions import PROTOTYPES
+from ..muscles.emotions import PROTOTYPES
 
 __all__ = ["View", "Identity", "Clip", "Cell", "Design", "read_design", "check_design", "VIEWS"]
 

@@ -9,7 +9,7 @@ the skin) or must not pass through another (lips and teeth) can use them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -28,11 +28,15 @@ class Frame:
         The mask's control points moved by the rig for ``pose``.
     shapes : dict {part name: shape}
         The parts shaped so far this frame, in the face's order.
+    joints : dict {name: facerender.muscles.JointPose}
+        How the rig's joints stand (``"jaw"``, turned by AU26 and AU27): a rigid part
+        that rides one (the lower teeth) moves its rest points with ``joints["jaw"].apply``.
     """
 
     pose: dict
     control_points: np.ndarray
     shapes: dict
+    joints: dict = field(default_factory=dict)
 
 
 class Part:
