@@ -387,11 +387,16 @@ class Rig:
         z = self.lengths(pose)
         return np.clip(z[d.aff_zip], d.lmin, d.lmax) - d.lmin
 
-    def _active_displacements(self, pose: Mapping, c: np.ndarray | None = None) -> np.ndarray:
-        """(J, Pa, 3): each zipper's summed muscle displacement of the points that can move."""
+    def _active_displacements(self, pose: Mapping, c: np.ndarray | None = None, pulled: bool = False) -> np.ndarray:
+        """(J, Pa, 3): each zipper's summed muscle displacement of the points that can move;
+        with ``pulled``, only the rows of the zippers some affector of which contracts (the
+        rules ignore zero rows, and a pose pulls a few of the rig's zippers)."""
         d = self.dense
         c = self._contractions(pose) if c is None else c
-        return ((d.select * c) @ d.vec).reshape(len(d.keys), -1, 3)
+        select = d.select
+        if pulled:
+            select = select[np.flatnonzero(select @ (c > 0))]
+        return ((select * c) @ d.vec).reshape(len(select), len(d.active), 3)
 
     def _turns(self, c: np.ndarray) -> np.ndarray:
         """(T,) float64: the combined hinge turn (radians) of each point a joint holds."""
@@ -425,8 +430,8 @@ class Rig:
         """
         d = self.dense
         c = self._contractions(pose)
-        moved = d.rest[d.active] + combine(self.rule, self._active_displacements(pose, c), d.members)
-        if len(d.turned):
+        moved = d.rest[d.active] + combine(self.rule, self._active_displacements(pose, c, pulled=True), d.members)
+        if len(d.turned) and c[d.hinge_aff].any():
             turns = self._turns(c)
             on = turns != 0.0  # only what turns: the rest face stays exact, bit for bit
             if on.any():

@@ -48,7 +48,11 @@ class CavityPart(Part):
         self.name = f"cavity_{hole}"
         (trim,) = [h for h in mask.holes if h.name == hole]
         uv = curve_points(trim.points, np.linspace(0.0, 1.0, RIM_SAMPLES, endpoint=False), trim.order)
-        self._basis = surface_basis(mask, uv)
+        # the rim's basis rows (surface, d/du, d/dv) stacked, dense on the columns they use:
+        # one small product a frame
+        stacked = np.vstack([m.toarray() for m in surface_basis(mask, uv)])
+        self._cols = np.flatnonzero(np.abs(stacked).sum(axis=0))
+        self._basis = np.ascontiguousarray(stacked[:, self._cols])
         n = RIM_SAMPLES
         i = np.arange(n)
         j = (i + 1) % n
@@ -65,9 +69,8 @@ class CavityPart(Part):
             self._faces = self._faces[:, ::-1].copy()
 
     def shape(self, frame: Frame) -> MeshShape:
-        B, Bu, Bv = self._basis
-        flat = np.asarray(frame.control_points, np.float64).reshape(-1, 3)
-        rim, su, sv = B @ flat, Bu @ flat, Bv @ flat
+        flat = np.asarray(frame.control_points, np.float64).reshape(-1, 3)[self._cols]
+        rim, su, sv = (self._basis @ flat).reshape(3, RIM_SAMPLES, 3)
         out = np.cross(sv, su)  # the skin's outward normal (SkinMesh.evaluate)
         out /= np.linalg.norm(out, axis=1, keepdims=True)
         axis = out.mean(axis=0)
