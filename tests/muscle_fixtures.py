@@ -25,13 +25,17 @@ def rig_file(name: str) -> Path:
 
 
 def flat_rig_copy(folder: Path) -> Path:
-    """The bundled rig copied into ``folder`` in the legacy flat layout (every .au and .mus
-    side by side, a face.file naming ``au1.au`` ...), as round one shipped it."""
+    """The bundled rig copied into ``folder`` in the legacy flat layout (every .au, .mus and
+    .hinge side by side, a face.file naming ``au1.au`` ... in the bundled order), as round
+    one shipped it."""
+    from facerender.files.names import read_names
+
     folder.mkdir(parents=True, exist_ok=True)
     for f in RIG_DIR.rglob("*"):
-        if f.is_file() and f.suffix in (".au", ".mus"):
+        if f.is_file() and f.suffix in (".au", ".mus", ".hinge"):
             shutil.copy(f, folder / f.name)
-    (folder / "face.file").write_text("../masks/default.spl\n4\nau1.au\nau2.au\nau4.au\nau12.au\n")
+    names = [Path(ref).name for ref in read_names(RIG_DIR / "face.file").action_units]
+    (folder / "face.file").write_text(f"../masks/default.spl\n{len(names)}\n" + "\n".join(names) + "\n")
     return folder
 
 

@@ -12,7 +12,9 @@ from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
 def test_default_rig():
     rig = load_rig()
-    assert rig.au_names() == ["AU1", "AU2", "AU4", "AU12"]
+    # the appendix' four and the sixteen of thesis chapter 3 (docs/aus.md)
+    assert sorted(rig.au_names(), key=lambda n: int(n[2:])) == [
+        f"AU{n}" for n in (1, 2, 4, 6, 7, 9, 10, 11, 12, 13, 14, 15, 16, 17, 20, 26, 27, 38, 39, 44)]
     assert rig.mask.shape == (12, 16)
     assert rig.source == default_rig()
     assert load_rig(default_rig()).zipper_keys() == rig.zipper_keys()
@@ -49,7 +51,8 @@ def test_bad_mask_reported_in_the_mask(rig_copy):
 
 def test_one_folder_per_au_and_the_legacy_flat_layout_read_alike(tmp_path):
     """data/rig/auN/ holds each AU with its muscles; round one's flat folder still reads."""
-    assert sorted(p.parent.name for p in RIG_DIR.glob("*/*.au")) == ["au1", "au12", "au2", "au4"]
+    assert {p.parent.name for p in RIG_DIR.glob("*/*.au")} >= {"au1", "au12", "au2", "au4", "au26"}
+    assert all(p.parent.name == p.stem for p in RIG_DIR.glob("*/*.au"))
     (tmp_path / "masks").mkdir()
     shutil.copy(default_mask(), tmp_path / "masks")
     flat = load_rig(flat_rig_copy(tmp_path / "flat") / "face.file")
