@@ -131,16 +131,15 @@ def test_local_workers_survive_a_killed_worker(tmp_path, reference):
     assert not [p for p in spawned_workers(os.getpid())], "the local cluster is gone"
 
 
-def test_a_worker_that_cannot_render_says_so_once(tmp_path):
+def test_a_worker_that_cannot_render_says_so_once(tmp_path, dask_cluster):
     # The client reads ./look.toml; the workers run elsewhere and lack it (a scene file
     # missing on their machine): one line naming the worker and the reason, exit 1.
     client_dir = tmp_path / "client"
     client_dir.mkdir()
     (client_dir / "look.toml").write_text((data_dir().parent / "scenes" / "facs.toml").read_text())
-    with LocalDaskCluster(tmp_path / "cluster", workers=2) as cluster:
-        options = [o if o != "facs" else "look.toml" for o in OPTIONS]
-        run = subprocess.run([*FACERENDER, "render", str(SCRIPT), "--out", "out", *options, "--scheduler",
-                              cluster.address], capture_output=True, text=True, cwd=client_dir, timeout=RUN_TIMEOUT)
+    options = [o if o != "facs" else "look.toml" for o in OPTIONS]
+    run = subprocess.run([*FACERENDER, "render", str(SCRIPT), "--out", "out", *options, "--scheduler",
+                          dask_cluster.address], capture_output=True, text=True, cwd=client_dir, timeout=RUN_TIMEOUT)
     assert run.returncode == 1, run.stderr
     lines = error_lines(run.stderr)
     assert len(lines) == 1, run.stderr
@@ -158,10 +157,11 @@ def test_no_scheduler_is_one_line(tmp_path):
 
 def test_ctrl_c_cancels_cleanly(tmp_path):
     out = tmp_path / "out"
-    proc = subprocess.Popen([*FACERENDER, "render", str(SCRIPT), "--out", str(out), *OPTIONS, "--workers", "2"],
+    proc = subprocess.Popen([*FACERENDER, "render", str(SCRIPT), "--out", str(out), *OPTIONS, "--workers", "1"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     wait_for_frames(out, proc)
     workers = spawned_workers(proc.pid)
+    assert workers
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and "interrupted" in err, err
@@ -174,11 +174,10 @@ def test_ctrl_c_cancels_cleanly(tmp_path):
     assert not alive, "worker processes outlived the command"
 
 
-def test_regress_on_a_cluster_matches_the_goldens(tmp_path):
-    with LocalDaskCluster(tmp_path / "cluster", workers=2) as cluster:
-        run = subprocess.run([*FACERENDER, "regress", "--case", "au1", "--case", "demo-f35", "--out", str(tmp_path),
-                              "--scheduler", cluster.address], capture_output=True, text=True, timeout=RUN_TIMEOUT,
-                             cwd=data_dir().parent)
+def test_regress_on_a_cluster_matches_the_goldens(tmp_path, dask_cluster):
+    run = subprocess.run([*FACERENDER, "regress", "--case", "au1", "--case", "demo-f35", "--out", str(tmp_path),
+                          "--scheduler", dask_cluster.address], capture_output=True, text=True, timeout=RUN_TIMEOUT,
+                         cwd=data_dir().parent)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "all 2 case(s) match their goldens" in run.stdout
     assert run.stdout.count("FLIP 0.00000") == 2  # as close to the goldens as a local run
@@ -232,3 +231,38 @@ def test_a_frame_that_kills_every_worker_stops_with_one_line():
             with pytest.raises(ClusterError, match=r"worker processes keep dying: frame_000[0-3]\.exr was on"):
                 run_dask(jobs, _crasher, sink, client=client, progress=False)
     assert sink.aborted and 2 not in sink.got
+
+
+class _Who:
+    """A worker that says which process and which build made each frame."""
+
+    def __init__(self):
+        self.build = (os.getpid(), id(self))
+
+    def __call__(self, job):
+        from facerender.jobs.workers import FrameResult
+
+        time.sleep(0.02)
+        return FrameResult(job.index, job.name, np.zeros((2, 2, 4), np.float32), {}, {"who": self.build})
+
+
+def _who():
+    return _Who()
+
+
+def test_each_worker_process_builds_its_worker_once(dask_cluster):
+    import cloudpickle
+    from distributed import Client
+
+    from facerender.jobs.cluster import run_dask
+    from facerender.jobs.plan import FrameJob
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    jobs = [FrameJob(k, {}, f"frame_{k:04d}.exr") for k in range(40)]
+    sink = _Keep()
+    with Client(dask_cluster.address) as client:
+        run = run_dask(jobs, _who, sink, client=client, progress=False)
+    builds = run["timings"]["who"]
+    assert sorted(sink.got) == list(range(40)) and len(builds) == 40
+    pids = {pid for pid, _ in builds}
+    assert len(set(builds)) == len(pids) <= 2  # one build per process, reused for every frame it got

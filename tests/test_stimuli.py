@@ -76,7 +76,7 @@ def test_every_cell_once_with_its_row(stimulus_set):
     assert not np.array_equal(a, read_exr(out / "au12_E_L_left_facs_default.exr")[0])
 
 
-def test_a_rerun_renders_exactly_what_is_missing(stimulus_set):
+def test_a_rerun_renders_exactly_what_is_missing(stimulus_set, dask_cluster):
     design, out = stimulus_set
     _, table = rows(out)
     before = {p.name: p.read_bytes() for p in out.glob("*.exr")}
@@ -84,8 +84,9 @@ def test_a_rerun_renders_exactly_what_is_missing(stimulus_set):
     gone = [table[0]["file"], table[3]["exr"], table[7]["sidecar"], table[12]["file"], table[20]["exr"]]
     for name in gone:
         (out / name).unlink()
-    # on a local two-worker cluster this time: the same bits as the first, local run
-    result = render_design(design, out, workers=2, progress=False)
+    # on a Dask cluster this time (dask scheduler + two dask workers): the same bits as the
+    # first, local run
+    result = render_design(design, out, scheduler=dask_cluster.address, progress=False)
     assert len(result.rendered) == 5 and result.images == 5
     assert sorted(result.rendered) == sorted(name.rsplit(".", 1)[0] for name in gone)
     assert all((out / name).exists() for name in gone)

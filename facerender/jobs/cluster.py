@@ -112,7 +112,8 @@ def connect(scheduler: str | None = None, workers: int | None = None, quiet: boo
                                        "`dask scheduler` and give its tcp://HOST:PORT") from None
             else:
                 cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
-                                       host="127.0.0.1", dashboard_address=None, memory_limit=0,
+                                       host="127.0.0.1", dashboard_address=":0",  # any free port: never 8787
+                                       memory_limit=0,
                                        silence_logs=logging.ERROR if quiet else logging.WARNING)
                 client = Client(cluster)
             try:
