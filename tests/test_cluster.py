@@ -243,24 +243,25 @@ class _Who:
         from facerender.jobs.workers import FrameResult
 
         time.sleep(0.02)
-        return FrameResult(job.index, job.name, np.zeros((2, 2, 4), np.float32), {}, {"who": self.build})
+        return FrameResult(job.index, job.name, np.zeros((2, 2, 4), np.float32), {}, {}, {"who": self.build})
 
 
 def _who():
     return _Who()
 
 
-def test_each_worker_process_builds_its_worker_once(dask_cluster):
+def test_each_worker_process_builds_its_worker_once():
     import cloudpickle
-    from distributed import Client
 
-    from facerender.jobs.cluster import run_dask
+    from facerender.jobs.cluster import connect, run_dask
     from facerender.jobs.plan import FrameJob
 
+    # A recipe from this module, sent by value (the workers cannot import the tests; a
+    # scheduler process of its own could not unpickle it either: hence connect(workers=)).
     cloudpickle.register_pickle_by_value(sys.modules[__name__])
     jobs = [FrameJob(k, {}, f"frame_{k:04d}.exr") for k in range(40)]
     sink = _Keep()
-    with Client(dask_cluster.address) as client:
+    with connect(workers=2) as client:
         run = run_dask(jobs, _who, sink, client=client, progress=False)
     builds = run["timings"]["who"]
     assert sorted(sink.got) == list(range(40)) and len(builds) == 40
