@@ -17,7 +17,7 @@ from facerender.muscles import Rig, Symmetry
 from facerender.timing import (BLINK, POSED, AUEvent, EventTimeline, compile_timeline, event_frames,
                                timeline_frames, zipper_tracks)
 from muscle_fixtures import flat_patch, simple_au, thesis_rig_on_flat
-from tolerances import COSINE_ATOL
+from tolerances import COSINE_ATOL, EXR_ATTR_RTOL
 
 
 @pytest.fixture(scope="module")
@@ -218,3 +218,22 @@ def test_cli_compiles_to_a_script_that_validates(tmp_path):
     run = subprocess.run([sys.executable, "-m", "facerender", "timeline", str(bad), "--out", str(out)],
                          capture_output=True, text=True)
     assert run.returncode == 2 and run.stderr.count("\n") == 1 and f"{bad}:2:" in run.stderr
+
+
+@pytest.mark.slow
+def test_render_takes_a_timeline_directly(tmp_path):
+    from facerender.cli import main
+    from facerender.files.rig import load_rig
+    from facerender.paths import data_dir
+    from facerender.render.exr import read_exr
+
+    timeline = data_dir() / "scripts" / "greeting.toml"
+    out = tmp_path / "out"
+    assert main(["render", str(timeline), "--out", str(out), "--frames", "6:8", "--res", "16x16", "--spp", "1",
+                 "--density", "3000", "--filter", "box", "--no-preview", "--quiet"]) == 0
+    rig = load_rig()
+    tracks = zipper_tracks(read_timeline(timeline), rig)
+    for k in (6, 7, 8):  # the brow flash's onset: frames 5..8
+        header = read_exr(out / f"frame_{k:04d}.exr")[1]
+        assert header["zipper.AU1.0"] == pytest.approx(tracks[("AU1", 0)][k], rel=EXR_ATTR_RTOL)
+        assert 0 < header["zipper.AU2.1"] < rig.zipmax(("AU2", 1))

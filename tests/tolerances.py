@@ -80,3 +80,5 @@ ADAPTIVE_COVERAGE_ATOL = 2 / 64
 ADAPTIVE_FLIP_MAX = 0.01
 # The fundamental-form curvature against II/I over 720 directions (finite differences).
 CURVATURE_RTOL = 1e-3
+# EXR header attributes are float32: a zipper length read back from a frame's header.
+EXR_ATTR_RTOL = 1e-6
