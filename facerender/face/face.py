@@ -47,12 +47,15 @@ class FaceShape:
         In the face's part order.
     framing : tuple of str
         The parts a camera frames (:attr:`Part.frames_camera`).
+    materials : dict {name: material name}
+        Each part's material (:attr:`Part.material`), for writers that need no Face.
     """
 
     pose: dict
     control_points: np.ndarray
     parts: dict
     framing: tuple
+    materials: dict = None
 
     def __getitem__(self, name: str):
         return self.parts[name]
@@ -67,7 +70,7 @@ class FaceShape:
 
 def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
-    eye the mask seats, and a dark card behind every other opening."""
+    eye the mask seats, and a dark cup behind every other opening."""
     skin = SkinPart(rig.mask, density)
     return [skin, *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
 
@@ -143,13 +146,14 @@ class Face:
         if pose is None or isinstance(pose, str):
             pose = self.pose(pose)
         with np.errstate(all="ignore"):  # overflow is caught below, by what it gives
-            frame = Frame(dict(pose), self.rig.control_points(pose), {})
+            joints = self.rig.joints(pose) if hasattr(self.rig, "joints") else {}
+            frame = Frame(dict(pose), self.rig.control_points(pose), {}, joints)
             self._check(pose, check_finite, frame.control_points, "the control points", bound=MAX_GEOMETRY)
             for part in self.parts:
                 frame.shapes[part.name] = part.shape(frame)
                 self._check(pose, check_part, frame.shapes[part.name], f"part {part.name!r}")
         return FaceShape(frame.pose, frame.control_points, frame.shapes,
-                         tuple(p.name for p in self.parts if p.frames_camera))
+                         tuple(p.name for p in self.parts if p.frames_camera), {p.name: p.material for p in self.parts})
 
     def _check(self, pose: Mapping, check, value, what: str, **kw) -> None:
         """Run an output check; on failure say what made the bad shape (the mask, the
