@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Camera", "basis", "project", "fit"]
+__all__ = ["Camera", "basis", "project", "ray", "fit"]
 
 
 @dataclass(frozen=True)
@@ -92,6 +92,27 @@ def project(camera: Camera, points, size: tuple[int, int]) -> np.ndarray:
     x = (rel @ right) / depth / (t * w / h)
     y = (rel @ up) / depth / t
     return np.stack([(x + 1) * w / 2, (1 - y) * h / 2], axis=-1)
+
+
+def ray(camera: Camera, pixel, size: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """The ray through ``pixel`` (x right, y down): the inverse of :func:`project`.
+
+    Returns
+    -------
+    origin, direction : (3,) float64 each; direction unit length.
+
+    >>> cam = Camera((0, -5, 0), (0, 0, 0), fov=90.0)
+    >>> o, d = ray(cam, (100, 0), (100, 100))
+    >>> (project(cam, o + 7 * d, (100, 100)).round(9) + 0.0).tolist()
+    [100.0, 0.0]
+    """
+    w, h = size
+    d, right, up = basis(camera)
+    t = math.tan(math.radians(camera.fov) / 2)
+    x = (2 * float(pixel[0]) / w - 1) * t * w / h
+    y = (1 - 2 * float(pixel[1]) / h) * t
+    v = d + x * right + y * up
+    return np.asarray(camera.origin, dtype=np.float64), v / np.linalg.norm(v)
 
 
 def fit(direction, bounds, up=(0.0, 0.0, 1.0), fov: float = 28.0, aspect: float = 1.0,

@@ -113,9 +113,9 @@ class FaceRenderer:
         """Put a frame's shape (:class:`facerender.face.FaceShape`) into the scene."""
         self.meshes.update(shape.parts)
 
-    def render_beauty(self) -> np.ndarray:
-        """(H, W, 4) float32 RGBA of the scene as it is."""
-        img = self._mi.render(self.scene, spp=self.settings.spp, seed=self.settings.seed)
+    def render_beauty(self, seed: int | None = None) -> np.ndarray:
+        """(H, W, 4) float32 RGBA of the scene as it is (``seed`` default the settings')."""
+        img = self._mi.render(self.scene, spp=self.settings.spp, seed=self.settings.seed if seed is None else int(seed))
         return np.array(img, dtype=np.float32)
 
     def render_aovs(self) -> dict:

@@ -13,7 +13,7 @@ from .exr import write_exr
 from .renderer import as_camera
 from .settings import RenderSettings
 
-__all__ = ["Still", "shoot", "render_still", "write_still", "STILL_SUFFIXES"]
+__all__ = ["Still", "shoot", "shoot_in_passes", "pass_count", "render_still", "write_still", "STILL_SUFFIXES"]
 
 STILL_SUFFIXES = (".exr", ".png")
 
@@ -44,6 +44,52 @@ def shoot(face, pose, settings: RenderSettings | None = None, camera=None) -> St
         r.set_camera(r.default_camera if camera is None else as_camera(camera))
         rgba, layers, shape = r.render_pose(full)
         return Still(rgba, layers, r.header(full), r.camera, shape)
+
+
+def pass_count(spp: int, most: int = 16) -> int:
+    """How many equal passes :func:`shoot_in_passes` splits ``spp`` into: the divisor of
+    ``spp`` nearest ``most / 2`` (at most ``most``), so progress shows and a cancel waits
+    one pass at most.
+
+    >>> pass_count(64), pass_count(7), pass_count(1)
+    (8, 7, 1)
+    """
+    divisors = [d for d in range(1, min(int(spp), most) + 1) if spp % d == 0]
+    return min(divisors, key=lambda d: (abs(d - most / 2), -d))
+
+
+def shoot_in_passes(face, pose, settings: RenderSettings, camera=None, progress=None, cancelled=None):
+    """:func:`shoot` in :func:`pass_count` passes of equal samples, averaged.
+
+    Pass i uses seed ``settings.seed + i``; the mean of the passes has ``settings.spp``
+    samples a pixel. ``progress(done, total)`` is called after each pass; when
+    ``cancelled()`` turns true the render stops after the pass under way.
+
+    Returns
+    -------
+    Still or None
+        None if it was cancelled.
+    """
+    from dataclasses import replace
+
+    n = pass_count(settings.spp)
+    each = replace(settings, spp=settings.spp // n)
+    full = face.pose(pose)
+    total = None
+    with LOCK:
+        r = renderer_for(face, each)
+        r.set_camera(r.default_camera if camera is None else as_camera(camera))
+        shape = face.shape(full)
+        r.update(shape)
+        for i in range(n):
+            if cancelled is not None and cancelled():
+                return None
+            img = r.render_beauty(seed=settings.seed + i)
+            total = img if total is None else total + img
+            if progress is not None:
+                progress(i + 1, n)
+        attrs = {**r.header(full), "spp": int(settings.spp)}
+        return Still(total / n, r.render_aovs(), attrs, r.camera, shape)
 
 
 def write_still(path, still: Still, attributes: dict | None = None) -> Path:
