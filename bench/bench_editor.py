@@ -1,103 +1,105 @@
-"""Editor latency: from a zipper change to the new face mesh arriving at a page's socket.
+"""Editor latency in the real browser: pointermove -> the updated mesh drawn in the page.
 
-A websocket client (the page's protocol, in a thread of this process, so one clock) is
-connected to an in-process editor. Each sample is a marker drag as the page sends it
-(a cursor ray) -> zipper length -> control points -> skin mesh -> viser message ->
-received by the client. Target: median <= 30 ms at the editor's mesh density.
+``facerender edit`` runs as its own process at the default density (44k vertices), as a
+user runs it; headless chromium opens it at 1280x800 (software WebGL and compositing).
+A zipper marker is dragged with the mouse along its strip; for every move the page
+records the time from its ``pointermove`` handler to the end of drawing the mesh the
+server sent for it (``renderer.render`` then ``gl.finish``, the page's ``?bench`` mode).
+A move that waits behind the one in flight is coalesced, and counts from the first move
+not yet served. The browser's own delay before the handler (it dispatches input aligned
+to its frames: the event's ``timeStamp`` to the handler) is reported beside it.
+
+Two runs: *moves*, one move every 40 ms (each move alone), and *drag*, moves as fast as
+the browser takes them. Target: p95 <= 16 ms at the default density.
 """
 
 from __future__ import annotations
 
-import asyncio
-import threading
+import signal
+import subprocess
+import sys
+import tempfile
 import time
 
 import numpy as np
 
-SAMPLES = 60
-KEY = ("AU12", 0)
+MOVES = 80
+LABEL = "AU12R"
 
 
-class _Listener:
-    """A raw viser websocket client that timestamps every message it receives."""
-
-    def __init__(self, port: int):
-        import viser
-
-        self.url, self.protocol = f"ws://127.0.0.1:{port}", f"viser-v{viser.__version__}"
-        self.arrivals: list[tuple[float, int]] = []
-        self.lock = threading.Lock()
-        self.ready = threading.Event()
-        self.thread = threading.Thread(target=lambda: asyncio.run(self._run()), daemon=True)
-        self.thread.start()
-        self.ready.wait(10)
-
-    async def _run(self):
-        from websockets.asyncio.client import connect
-
-        async with connect(self.url, subprotocols=[self.protocol], max_size=None, compression=None) as ws:
-            self.ready.set()
-            async for msg in ws:
-                with self.lock:
-                    self.arrivals.append((time.perf_counter(), len(msg)))
-
-    def first_after(self, t0: float, min_bytes: int, timeout: float = 5.0) -> float:
-        end = time.perf_counter() + timeout
-        while time.perf_counter() < end:
-            with self.lock:
-                for t, n in self.arrivals:
-                    if t >= t0 and n >= min_bytes:
-                        return t
-            time.sleep(0.0002)
-        raise TimeoutError("no mesh message arrived")
-
-    def quiet(self, seconds: float = 0.5) -> None:
-        """Wait until nothing has arrived for ``seconds`` (the initial scene is in)."""
-        while True:
-            with self.lock:
-                last = self.arrivals[-1][0] if self.arrivals else 0.0
-            if time.perf_counter() - last > seconds:
-                return
-            time.sleep(0.05)
+def serve(density=None):
+    args = [sys.executable, "-m", "facerender", "edit", "--no-browser", "--port", "0", "--workdir", tempfile.mkdtemp()]
+    if density is not None:
+        args += ["--density", str(density)]
+    proc = subprocess.Popen(args, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    line, t0 = "", time.time()
+    while "serving" not in line and time.time() - t0 < 120:
+        line = proc.stderr.readline()
+    return proc, line.split("serving ")[1].split()[0]
 
 
-def measure(density: int, samples: int = SAMPLES) -> dict:
-    from facerender.cli.edit import build
-    from facerender.editor.app import ZIPPER_LIFT
+def measure(density=None) -> dict:
+    from facerender.editor.browser import open_page
 
-    app = build(workdirs=["."], port=0, density=density)
+    proc, url = serve(density)
+    out = {}
     try:
-        listener = _Listener(app.port)
-        listener.quiet()
-        n_vertices = app.state.mesh.uv.shape[0]
-        cam = app.camera.position() + ZIPPER_LIFT
-        zmax = app.state.zippers.zipmax(KEY)
-        total, compute = [], []
-        for i in range(samples):
-            z = zmax * (0.2 + 0.6 * ((i * 7) % samples) / samples)
-            aim = app.marker_in_view(KEY, z)
-            t0 = time.perf_counter()
-            app.drag_zipper(KEY, cam, aim - cam)
-            t1 = time.perf_counter()
-            t2 = listener.first_after(t0, n_vertices * 12)
-            compute.append(t1 - t0)
-            total.append(t2 - t0)
-            time.sleep(0.02)
-        return dict(density=density, vertices=n_vertices, median_ms=1e3 * float(np.median(total)),
-                    p90_ms=1e3 * float(np.percentile(total, 90)), compute_ms=1e3 * float(np.median(compute)))
+        with open_page(url, (1280, 800), query="&bench=1") as page:
+            out["vertices"] = page.evaluate("window.__editor.view.skin.geometry.attributes.position.count")
+
+            def on_screen(which):  # the marker, or its strip's far end, on screen (page pixels)
+                return np.array(page.evaluate(
+                    """([lb, which]) => { const v = window.__editor.view, r = v.canvas.getBoundingClientRect();
+                       const m = v.markers.get(lb).position, e = v.stripPos[lb][v.stripPos[lb].length - 1];
+                       const p = which === 'marker' ? m : m.clone().set(e[0], e[1], e[2]);
+                       const s = v.toScreen(p); return [s[0] + r.x, s[1] + r.y]; }""", [LABEL, which]))
+
+            rest = on_screen("marker")
+            far = rest + 0.85 * (on_screen("end") - rest)
+            for name, pause, end in (("moves", 0.04, far), ("drag", 0.0, rest)):
+                start = on_screen("marker")
+                page.evaluate("() => { const e = window.__editor; e.latencyFirst.length = 0; e.dispatch.length = 0;"
+                              " e.latency.length = 0; e.trace.length = 0; }")
+                page.mouse.move(*start)
+                page.mouse.down()
+                for t in np.linspace(0, 1, MOVES + 1)[1:]:
+                    page.mouse.move(*(start + t * (end - start)))
+                    if pause:
+                        time.sleep(pause)
+                time.sleep(0.5)
+                page.mouse.up()
+                time.sleep(0.3)
+                lat = np.array(page.evaluate("window.__editor.latencyFirst"))
+                if not len(lat):
+                    raise RuntimeError(f"{name}: no move was answered (the marker was not taken)")
+                dispatch = np.array(page.evaluate("window.__editor.dispatch"))
+                latest = np.array(page.evaluate("window.__editor.latency"))
+                trace = np.array(page.evaluate("window.__editor.trace"))
+                out[name] = dict(n=len(lat), median=float(np.median(lat)), p95=float(np.percentile(lat, 95)),
+                                 max=float(lat.max()), dispatch=float(np.median(dispatch)),
+                                 latest_median=float(np.median(latest)), latest_p95=float(np.percentile(latest, 95)),
+                                 rtt=float(np.median(trace[:, 0])), draw=float(np.median(trace[:, 1])),
+                                 moves=int(len(dispatch)))
     finally:
-        app.stop()
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=20)
+    return out
 
 
 def main() -> None:
-    from facerender.cli.edit import EDIT_DENSITY
-
-    print("zipper drag -> mesh received by a page's websocket (in-process client, one clock)")
-    print(f"{'density':>8} {'vertices':>8} {'median ms':>10} {'p90 ms':>8} {'server ms':>10}")
-    for density in sorted({6000, EDIT_DENSITY, 45_000}):
-        r = measure(density)
-        print(f"{r['density']:>8} {r['vertices']:>8} {r['median_ms']:>10.2f} {r['p90_ms']:>8.2f} {r['compute_ms']:>10.2f}")
-    print(f"target: median <= 30 ms at the editor's density ({EDIT_DENSITY})")
+    print("pointermove -> updated mesh drawn, real browser (headless chromium, SwiftShader), 1280x800")
+    r = measure()
+    print(f"vertices {r['vertices']}")
+    print("latency: from the first move not yet drawn (the latest move's in brackets); "
+          "round trip and draw: medians of the moves answered")
+    print(f"{'run':>6} {'moves':>6} {'drawn':>6} {'median ms':>16} {'p95 ms':>16} {'max ms':>8} "
+          f"{'round trip':>10} {'draw':>6} {'browser input delay':>20}")
+    for name in ("moves", "drag"):
+        m = r[name]
+        print(f"{name:>6} {m['moves']:>6} {m['n']:>6} {m['median']:>7.2f} ({m['latest_median']:>6.2f}) "
+              f"{m['p95']:>7.2f} ({m['latest_p95']:>6.2f}) {m['max']:>8.2f} {m['rtt']:>10.2f} {m['draw']:>6.2f} "
+              f"{m['dispatch']:>20.1f}")
+    print("target: p95 <= 16 ms at the default density")
 
 
 if __name__ == "__main__":

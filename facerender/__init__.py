@@ -7,7 +7,7 @@ Data flows one way (SPEC.md): files -> model -> shape per frame -> mesh -> scene
 - ``facerender.muscles`` ActionUnit -> Zipper -> Affector -> Muscle, FACS notation
 - ``facerender.motion``  scripts and the cosine contraction curve
 - ``facerender.render``  Mitsuba scenes, BSDFs, EXR frames, previews (imports Mitsuba)
-- ``facerender.editor``  the browser editor (imports viser)
+- ``facerender.editor``  the browser editor (its own loopback server; the page draws with three.js)
 
 The model (files, skin, muscles, motion) never imports Mitsuba or the editor.
 """

@@ -1,9 +1,17 @@
-"""The editor's page actions, driven in Python (no browser): files, messages, play, render."""
+"""The editor's tabs and server, driven from Python: messages in, state and files out.
+
+The page only forwards events; these tests send the same messages it sends (through
+``EditorApp.handle``) and read what the editor answers. The server's checks (token,
+Origin, Host) are tested with a real socket on loopback.
+"""
+
+import json
 
 import numpy as np
 import pytest
 
 from facerender.cli.edit import build
+from facerender.editor.protocol import unpack
 from facerender.files.scr import read_script
 
 EDIT_DENSITY = 800
@@ -12,168 +20,233 @@ EDIT_DENSITY = 800
 @pytest.fixture
 def app(tmp_path):
     (tmp_path / "work").mkdir()
-    a = build(workdirs=[tmp_path / "work"], port=0, density=EDIT_DENSITY)
+    a = build(workdirs=[tmp_path / "work"], density=EDIT_DENSITY, serve=False)
     yield a
     a.stop()
 
 
-def press(app, label):
-    app.actions[label](None)
+def cam(app, w=800, h=600):
+    c = app.view_tab.home
+    return {"pos": c.position().tolist(), "target": list(c.target), "up": [0, 0, 1], "fov": c.fov, "w": w, "h": h}
+
+
+def notes(app):
+    return [json.loads(d) for s, d in app.sent if isinstance(d, str) and json.loads(d)["t"] == "note"]
+
+
+def last_state(app):
+    return [json.loads(d) for s, d in app.sent if s == "state"][-1]
 
 
 class TestZippers:
-    def test_set_length_redraws(self, app):
-        key = ("AU2", 0)
-        v0, verts0 = app.mesh_version, app.face.vertices.copy()
-        app.set_length(key, 0.2)
-        assert app.mesh_version == v0 + 1
-        assert not np.array_equal(app.face.vertices, verts0)
-        np.testing.assert_allclose(app.markers[key].position, app.state.rig.marker(key, 0.2), atol=1e-6)
-        assert app.sliders[key].value == pytest.approx(0.2)
-        assert "AU2L 0.200" in app.pose_text.content
-        press(app, "Reset zippers")
-        np.testing.assert_array_equal(app.face.vertices, verts0)
+    def test_typed_length_moves_the_face_and_undo_redo(self, app):
+        st = app.state
+        rest = st.mesh_hash()
+        app.handle({"t": "set", "key": "AU2L", "value": "0.2", "field": "AU2L"})
+        assert st.zippers.lengths[("AU2", 0)] == 0.2 and st.mesh_hash() != rest
+        assert last_state(app)["lengths"]["AU2L"] == 0.2
+        cp = [unpack(d) for s, d in app.sent if s == "cp"][-1][1]["cp"]
+        np.testing.assert_allclose(cp, st.control_points().astype(np.float32))
+        app.handle({"t": "undo"})
+        assert st.zippers.lengths[("AU2", 0)] == 0.0 and st.mesh_hash() == rest
+        app.handle({"t": "redo"})
+        assert st.zippers.lengths[("AU2", 0)] == 0.2
+
+    @pytest.mark.parametrize("value", ["0,05", "1e309", "", "nan", "-1"])
+    def test_a_bad_number_is_refused_beside_its_box(self, app, value):
+        app.handle({"t": "set", "key": "AU1L", "value": "0.1", "field": "AU1L"})
+        app.handle({"t": "set", "key": "AU1L", "value": value, "field": "AU1L"})
+        note = notes(app)[-1]
+        assert note["level"] == "error" and note["field"] == "AU1L" and "AU1L" in note["text"]
+        assert app.state.zippers.lengths[("AU1", 0)] == 0.1  # the pose as it was
+        assert last_state(app)["lengths"]["AU1L"] == 0.1  # and the box shows it
+
+    def test_mute_solo_mirror(self, app):
+        st = app.state
+        app.handle({"t": "set", "key": "AU12L", "value": 0.2})
+        app.handle({"t": "mirror", "to": "R"})
+        assert st.zippers.lengths[("AU12", 1)] == 0.2
+        app.handle({"t": "mute", "au": "AU12", "on": True})
+        assert st.shown_pose()[("AU12", 0)] == 0.0 and st.zippers.lengths[("AU12", 0)] == 0.2
+        np.testing.assert_array_equal(st.control_points(), st.rig.control_points(st.rig.rest_pose()))
+
+    def test_drag_picks_the_marker_under_the_press(self, app):
+        from facerender.camera import Camera, project
+
+        st = app.state
+        c = cam(app)
+        camera = Camera(tuple(c["pos"]), tuple(c["target"]), (0, 0, 1), c["fov"])
+        key = ("AU12", 0)
+        start = project(camera, app.drawing.marker_positions()[key], (800, 600))
+        aim = project(camera, st.rig.marker(key, 0.15), (800, 600))
+        app.handle({"t": "press", "cam": c, "px": start.tolist(), "move": (aim - start).tolist()})
+        assert app.zippers.grab.key == key
+        app.handle({"t": "drag", "px": aim.tolist(), "seq": 1})
+        app.handle({"t": "release"})
+        assert st.zippers.lengths[key] == pytest.approx(0.15, abs=0.01)
+        assert st.history.undo_stack[-1][0] == "AU12L"  # one undo step for the drag
 
 
 class TestFiles:
-    def test_record_save_load_script(self, app, tmp_path):
-        app.set_length(("AU12", 0), 0.1)
-        app.frames_in.value = 6
-        press(app, "Record keyframe")
-        app.set_length(("AU12", 0), 0.0)
-        app.set_length(("AU1", 1), 0.15)
-        app.frames_in.value = 4
-        press(app, "Record keyframe")
-        app.script_path.value = "take1.scr"
-        press(app, "Save script")
-        assert app.last_error is None
+    def test_keys_save_load_script(self, app, tmp_path):
+        st = app.state
+        app.handle({"t": "set", "key": "AU12L", "value": 0.1})
+        app.handle({"t": "key_insert", "frame": 6})
+        app.handle({"t": "set", "key": "AU12L", "value": 0.0})
+        app.handle({"t": "set", "key": "AU1R", "value": 0.15})
+        app.handle({"t": "key_append", "frames": 4})
+        app.handle({"t": "key_move", "index": 0, "frame": 3})
+        app.handle({"t": "script_save", "path": "take1.scr"})
         path = tmp_path / "work" / "take1.scr"
-        assert [s.num_frames for s in read_script(path, rig=app.state.rig).scenes] == [6, 4]
-        assert "+4 frames: AU1R 0.150" in app.keys_text.content
-        frames = app.state.keyframes.frames()
-        press(app, "Delete last keyframe")
-        press(app, "Load script")
-        assert app.state.keyframes.frames() == frames
-        assert app.scrub.max == len(frames) - 1
+        assert [s.num_frames for s in read_script(path, rig=st.rig).scenes] == [3, 7]
+        before = [st.keyframes.pose(k) for k in range(st.keyframes.n_frames)]
+        app.handle({"t": "key_delete", "index": 1})
+        app.handle({"t": "script_load", "path": "take1.scr"})
+        assert [st.keyframes.pose(k) for k in range(st.keyframes.n_frames)] == before
+        assert app.errors == []
 
     @pytest.mark.parametrize("text", ["../outside.scr", "/etc/x.scr", "", "take.txt", "missing.scr"])
     def test_bad_paths_become_messages(self, app, text):
-        app.script_path.value = text
-        press(app, "Load script")
-        assert app.last_error and app.messages
-        assert app.server.get_port() == app.port  # still serving
+        app.handle({"t": "script_load", "path": text, "field": "script_save-path"})
+        assert notes(app)[-1]["level"] == "error" and notes(app)[-1]["field"] == "script_save-path"
 
-    def test_a_jumping_script_loads_with_a_note(self, app, tmp_path):
-        (tmp_path / "work" / "jump.scr").write_text("1\n4\n1\n0 AU1 0.1 0.05\n")  # starts at 0.1, not 0
-        app.script_path.value = "jump.scr"
-        press(app, "Load script")
-        assert app.last_error is None
-        assert app.messages[-1].startswith("note:") and "jump" in app.messages[-1]
-        assert app.state.keyframes.keys[0].pose[("AU1", 0)] == pytest.approx(0.15)
+    def test_a_huge_script_is_refused_and_changes_nothing(self, app, tmp_path):
+        (tmp_path / "work" / "huge.scr").write_text("1\n1000000000000000\n1\n0 AU12 0 0.2\n")
+        app.handle({"t": "key_insert", "frame": 5})
+        app.handle({"t": "script_load", "path": "huge.scr"})
+        assert "at most" in notes(app)[-1]["text"]
+        assert [k.frame for k in app.state.keyframes.keys] == [5]
 
     def test_malformed_script_names_file_and_line(self, app, tmp_path):
         (tmp_path / "work" / "bad.scr").write_text("1\n10\n1\n0 AU1 zero 0.1\n")
-        app.script_path.value = "bad.scr"
-        press(app, "Load script")
-        assert "bad.scr:4" in app.last_error
-        assert "bad.scr:4" in app.status.content
-
-    def test_malformed_mask(self, app, tmp_path):
-        (tmp_path / "work" / "bad.spl").write_text("not a mask\n")
-        app.mask_path.value = "bad.spl"
-        press(app, "Load mask")
-        assert "bad.spl" in app.last_error
+        app.handle({"t": "script_load", "path": "bad.scr"})
+        assert "bad.scr:4" in notes(app)[-1]["text"]
 
     def test_save_and_load_mask(self, app, tmp_path):
-        m = app.state.molder
-        m.begin_drag((3, 4), app.camera.forward())
-        o = app.camera.position()
-        m.drag(o, m.rest[3, 4] + np.array([0.0, 0.0, 0.05]) - o)
-        m.end_drag()
-        molded = m.rest.copy()
-        app.mask_path.value = "molded.spl"
-        press(app, "Save mask")
-        assert (tmp_path / "work" / "molded.spl").is_file()
-        press(app, "Undo")
-        assert np.array_equal(m.rest, app.state.rig.mask.control_points)
-        press(app, "Load mask")
-        np.testing.assert_array_equal(m.rest, molded)
-        press(app, "Undo")  # loading is a step too
-        assert np.array_equal(m.rest, app.state.rig.mask.control_points)
+        st = app.state
+        c = cam(app)
+        from facerender.camera import Camera, project
 
-    def test_nothing_to_save(self, app):
-        press(app, "Save script")
-        assert "no keyframes" in app.last_error
+        camera = Camera(tuple(c["pos"]), tuple(c["target"]), (0, 0, 1), c["fov"])
+        p = st.control_points()[3, 4]
+        a, b = project(camera, [p, p + [0, 0, 0.05]], (800, 600))
+        app.handle({"t": "mpress", "cam": c, "px": a.tolist()})
+        app.handle({"t": "mdrag", "px": b.tolist(), "seq": 1})
+        app.handle({"t": "mrelease"})
+        molded = st.molder.rest.copy()
+        assert not np.array_equal(molded, st.rig.mask.control_points)
+        app.handle({"t": "mask_save", "path": "molded.spl"})
+        app.handle({"t": "undo"})
+        np.testing.assert_array_equal(st.molder.rest, st.rig.mask.control_points)
+        app.handle({"t": "mask_load", "path": "molded.spl"})
+        np.testing.assert_array_equal(st.molder.rest, molded)
 
-
-class TestPlay:
-    def test_play_ends_on_the_last_frame(self, app):
-        app.set_length(("AU4", 0), 0.1)
-        app.frames_in.value = 5
-        press(app, "Record keyframe")
-        app.reset_zippers()
-        app.fps_in.value = 120
-        press(app, "Play")
-        app._player[1].join(timeout=10)
-        assert app.state.zippers.lengths[("AU4", 0)] == pytest.approx(0.1)
-        assert app.scrub.value == 5
-        app.show_frame(0)
-        assert app.state.zippers.lengths[("AU4", 0)] == 0.0
+    def test_pose_library_reapplies_exactly(self, app):
+        st = app.state
+        app.handle({"t": "set", "key": "AU12L", "value": 0.17})
+        app.handle({"t": "set", "key": "AU4R", "value": 0.05})
+        want = st.mesh_hash()
+        app.handle({"t": "pose_save", "name": "wry"})
+        app.handle({"t": "reset"})
+        app.handle({"t": "pose_apply", "name": "wry"})
+        assert st.mesh_hash() == want
 
 
-class TestMolderMode:
-    def test_mode_shows_the_grid_and_hides_the_markers(self, app):
-        app.set_molder_mode(True)
-        assert app.grid.visible and app.points.visible
-        assert not any(m.visible for m in app.markers.values())
-        rc = app._pick(app.camera.position(), app.camera.forward())
-        assert app.selected.visible and rc == app.state.molder.selected
-        app.set_molder_mode(False)
-        assert not app.grid.visible and all(m.visible for m in app.markers.values())
+class TestMessages:
+    @pytest.mark.parametrize("msg", [
+        {"t": "frame", "k": 10**15}, {"t": "key_insert", "frame": -1}, {"t": "play", "fps": 1e9, "loop": False},
+        {"t": "render", "w": 10**6, "h": 10, "spp": 1, "path": "x.exr"}, {"t": "press", "cam": {"pos": [0, 0]}},
+        {"t": "nosuch"}, {"t": "set", "key": "AU99L", "value": 0.1},
+    ])
+    def test_out_of_range_values_are_refused(self, app, msg):
+        app.handle(msg)
+        assert notes(app)[-1]["level"] == "error"
+        assert app.errors == []  # refused as bad input, not a bug
 
-    def test_undo_with_nothing_says_so(self, app):
-        press(app, "Undo")
-        assert "nothing to undo" in app.messages[-1]
+    def test_a_bug_is_logged_and_reported(self, app, caplog):
+        app.routes["boom"] = lambda m, c: 1 / 0
+        app.handle({"t": "boom"})
+        assert "ZeroDivisionError" in app.errors[0]
+        assert "internal error" in notes(app)[-1]["text"]
+        assert "editor bug" in caplog.text
 
-
-class TestCamera:
-    def test_set_camera_moves_pages_and_sliders(self, app):
-        cam = app.home.moved(theta=30.0, phi=-10.0, rho=3.5)
-        app.set_camera(cam)
-        assert (app.rho.value, app.theta.value, app.phi.value) == (3.5, 30.0, -10.0)
-        np.testing.assert_allclose(app.server.initial_camera.position, cam.position())
-
-    def test_orbit_in_the_page_shows_sphere_coordinates(self, app):
-        from types import SimpleNamespace
-
-        app._camera_set_at = 0.0  # no slider is driving
-        target = np.array([0.0, 0.0, -0.2])
-        moved = app.home.moved(theta=-45.0, phi=20.0, rho=4.0, target=tuple(target))
-        app._camera_moved(SimpleNamespace(position=moved.position(), look_at=target))
-        assert (app.rho.value, app.theta.value, app.phi.value) == pytest.approx((4.0, -45.0, 20.0))
-
-    def test_front_view_sits_on_the_sphere(self, app):
-        app.rho.value, app.theta.value = 2.0, 40.0
-        press(app, "Front view")
-        assert app.camera == app.home
-        assert app.theta.value == 0.0
+    def test_render_estimate_and_limit(self, app):
+        app.handle({"t": "estimate", "w": 320, "h": 240, "spp": 16})
+        est = [json.loads(d) for s, d in app.sent if isinstance(d, str) and json.loads(d)["t"] == "estimate"][-1]
+        assert 0 < est["seconds"] < 60
+        app.handle({"t": "render", "w": 1280, "h": 960, "spp": 4096, "path": "big.exr"})
+        assert "min" in notes(app)[-1]["text"] and "at most" in notes(app)[-1]["text"]
 
 
 @pytest.mark.slow
-def test_render_still_writes_exr_and_shows_it(app, tmp_path):
-    app.set_length(("AU12", 0), 0.2)
-    app.exr_path.value = "smile.exr"
-    app.spp_in.value = 4
-    press(app, "Render still")
-    app._render_thread.join(timeout=120)
-    assert app.last_error is None, app.last_error
+def test_render_still_progress_cancel(app, tmp_path):
+    app.handle({"t": "set", "key": "AU12L", "value": 0.2})
+    app.handle({"t": "render", "w": 64, "h": 48, "spp": 4, "path": "smile.exr", "cam": cam(app, 64, 48)})
+    app.render.thread.join(timeout=180)
+    assert app.errors == []
     assert (tmp_path / "work" / "smile.exr").stat().st_size > 0
-    assert app.still.visible and app.still.image.shape == (240, 320, 3)
-    assert app.still.image.std() > 1.0  # a picture, not a flat grey
+    sent = [json.loads(d) for s, d in app.sent if isinstance(d, str)]
+    assert [m["done"] for m in sent if m["t"] == "progress"] == [1, 2, 3, 4]
+    assert any(m["t"] == "still" for m in sent)
+    # Cancel: the render stops after the pass under way and writes nothing.
+    app.handle({"t": "render", "w": 64, "h": 48, "spp": 64, "path": "cancelled.exr"})
+    app.handle({"t": "cancel"})
+    app.render.thread.join(timeout=180)
+    assert not (tmp_path / "work" / "cancelled.exr").exists()
+    assert "cancelled" in notes(app)[-1]["text"]
 
 
-def test_no_public_share_tunnel(app):
-    assert app.server.request_share_url() is None
+@pytest.fixture(scope="module")
+def served(tmp_path_factory):
+    work = tmp_path_factory.mktemp("work")
+    a = build(workdirs=[work], port=0, density=EDIT_DENSITY)
+    yield a, work
+    a.stop()
+
+
+class TestServer:
+    def get(self, a, path, host=None):
+        import http.client
+
+        conn = http.client.HTTPConnection("127.0.0.1", a.port, timeout=10)
+        conn.request("GET", path, headers={"Host": host or f"127.0.0.1:{a.port}"})
+        r = conn.getresponse()
+        return r.status, r.read()
+
+    def test_the_page_needs_the_token_and_the_host(self, served):
+        a, _ = served
+        token = a.server.token
+        assert self.get(a, f"/?token={token}")[0] == 200
+        assert self.get(a, "/")[0] == 403
+        assert self.get(a, "/?token=wrong")[0] == 403
+        assert self.get(a, f"/?token={token}", host=f"evil.example:{a.port}")[0] == 403  # DNS rebinding
+        assert self.get(a, "/etc/passwd")[0] == 404
+
+    def connect(self, a, origin, token):
+        from websockets.sync.client import connect
+
+        return connect(f"ws://127.0.0.1:{a.port}/ws?token={token}", origin=origin, open_timeout=10)
+
+    def test_socket_checks_origin_and_token(self, served):
+        from websockets.exceptions import InvalidStatus
+
+        a, work = served
+        good = f"http://127.0.0.1:{a.port}"
+        for origin, token in ((good, "wrong"), ("http://evil.example", a.server.token), (None, a.server.token)):
+            with pytest.raises(InvalidStatus) as exc:
+                self.connect(a, origin, token)
+            assert exc.value.response.status_code == 403
+        assert list(work.iterdir()) == []
+        with self.connect(a, good, a.server.token) as ws:
+            assert json.loads(ws.recv(timeout=10))["t"] == "hello"
+            ws.send(json.dumps({"t": "set", "key": "AU1L", "value": 0.05}))
+            ws.send(json.dumps({"t": "key_insert", "frame": 3}))
+            ws.send(json.dumps({"t": "script_save", "path": "mine.scr"}))
+            from facerender.editor.browser import wait_for
+
+            wait_for(lambda: (work / "mine.scr").is_file(), 10, "the save")
+            ws.send("x" * 70000)  # too long: the server closes this socket, and goes on
+        assert self.get(a, f"/?token={a.server.token}")[0] == 200
 
 
 class TestCommand:
@@ -194,7 +267,7 @@ class TestCommand:
             t0 = time.time()
             while "serving" not in line and time.time() - t0 < 60:
                 line = proc.stderr.readline()
-            assert "serving http://127.0.0.1:" in line
+            assert "serving http://127.0.0.1:" in line and "?token=" in line
             url = line.split("serving ")[1].split()[0]
             with urllib.request.urlopen(url, timeout=10) as r:
                 assert r.status == 200 and b"<html" in r.read().lower()

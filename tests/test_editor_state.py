@@ -1,4 +1,4 @@
-"""The editor's state logic, without a browser: zippers, keyframes, spline-molder, undo."""
+"""The editor's state logic, without a browser: zippers, keyframes, spline-molder, undo, poses."""
 
 import dataclasses
 import warnings
@@ -6,7 +6,10 @@ import warnings
 import numpy as np
 import pytest
 
-from facerender.editor.state import EditorState, Keyframes, Molder, ZipperBoard
+from facerender.editor.keyframes import MAX_FRAMES, Keyframes
+from facerender.editor.molder import Molder
+from facerender.editor.state import EditorState
+from facerender.editor.zippers import ZipperBoard, parse_length
 from facerender.editor.view import SphereCamera
 from facerender.errors import InputError
 from facerender.muscles import Symmetry
@@ -43,6 +46,11 @@ def rig_with(rig, name, symmetry):
             au = dataclasses.replace(au, symmetry=symmetry, zippers=zippers)
         aus.append(au)
     return dataclasses.replace(rig, action_units=tuple(aus))
+
+
+def frames(k):
+    """Every frame's pose of a Keyframes (for short test sequences)."""
+    return [k.pose(i) for i in range(k.n_frames)]
 
 
 def ray_through(point, camera):
@@ -146,13 +154,13 @@ class TestKeyframes:
 
         k = Keyframes(rig)
         smile = {("AU12", 0): 0.15, ("AU12", 1): 0.15}
-        k.record(smile, 12)
-        k.record({**smile, ("AU1", 0): 0.1, ("AU2", 1): 0.258}, 7)
-        k.record({}, 5)
+        k.append(12, smile)
+        k.append(7, {**smile, ("AU1", 0): 0.1, ("AU2", 1): 0.258})
+        k.append(5, {})
         path = tmp_path / "edit.scr"
         write_script(path, k.script())
         played = frame_lengths(read_script(path, rig=rig), rig)
-        assert played == k.frames()  # exactly: same floats, same frames
+        assert played == frames(k)  # exactly: same floats, same frames
         assert len(played) == k.n_frames == 1 + 12 + 7 + 5
         assert played[12] == rig.check_pose(smile)  # keyframes land exactly
         assert played[19][("AU2", 1)] == 0.258
@@ -165,35 +173,38 @@ class TestKeyframes:
         from facerender.files.scr import read_script, write_script
 
         k = Keyframes(rig)
-        k.record({("AU4", 0): 0.1}, 3)
-        k.record({("AU4", 0): 0.05, ("AU4", 1): 0.185}, 4)
-        frames = k.frames()
+        k.append(3, {("AU4", 0): 0.1})
+        k.append(4, {("AU4", 0): 0.05, ("AU4", 1): 0.185})
+        before = frames(k)
         write_script(tmp_path / "a.scr", k.script())
         again = Keyframes(rig)
         again.load(read_script(tmp_path / "a.scr", rig=rig))
-        assert [key.frames for key in again.keys] == [3, 4]
-        assert again.frames() == frames
+        assert [key.frame for key in again.keys] == [3, 7]
+        assert frames(again) == before
 
     @pytest.mark.parametrize("frames", [0, -3, 2.5, "x", np.nan, np.inf, None])
     def test_bad_frame_counts(self, rig, frames):
         with pytest.raises(InputError, match="frames"):
-            Keyframes(rig).record({}, frames)
+            Keyframes(rig).append(frames, {})
 
     def test_on_symmetry_with_sides_apart_cannot_be_scripted(self, rig):
         k = Keyframes(rig_with(rig, "AU1", Symmetry.ON))
         with pytest.raises(InputError, match="symmetry ON"):
-            k.record({("AU1", 0): 0.1}, 4)
-        k.record({("AU1", 0): 0.1, ("AU1", 1): 0.1}, 4)
-        assert k.frames()[-1][("AU1", 1)] == 0.1
+            k.append(4, {("AU1", 0): 0.1})
+        k.append(4, {("AU1", 0): 0.1, ("AU1", 1): 0.1})
+        assert frames(k)[-1][("AU1", 1)] == 0.1
 
     def test_whole_numbers_in_any_form(self, rig):
         k = Keyframes(rig)
-        assert [k.record({}, f).frames for f in (3, 4.0, "5", np.int64(6))] == [3, 4, 5, 6]
+        for f in (3, 4.0, "5", np.int64(6)):
+            k.append(f, {})
+        assert [key.frame for key in k.keys] == [3, 7, 12, 18]
 
     def test_no_keyframes_is_the_rest_face(self, rig):
         k = Keyframes(rig)
-        assert k.frames() == [rig.rest_pose()] and k.n_frames == 1
-        assert not k.delete_last()
+        assert frames(k) == [rig.rest_pose()] and k.n_frames == 1
+        with pytest.raises(InputError, match="no keyframes"):
+            k.delete(0)
 
 
 class TestMolder:
@@ -247,24 +258,32 @@ class TestMolder:
         patch = m.molded_patch()
         np.testing.assert_array_equal(patch.control_points[tuple(a)], patch.control_points[tuple(b)])
 
-    def test_undo(self, rig):
-        m = Molder(rig.mask)
+    def test_undo(self, face, rig):
+        st = EditorState(face)
+        m = st.molder
         o = self.CAM.position()
-        assert not m.undo()
+        assert st.undo() is None
         for step in (0.05, 0.1):
+            before = st.begin()
             m.begin_drag((2, 3), self.CAM.forward())
             m.drag(o, m.rest[2, 3] + np.array([step, 0.0, 0.0]) - o)
             m.end_drag()
-        assert m.undo()
+            st.commit("mold", before)
+        assert st.undo() == "mold"
         after_one = m.rest.copy()
-        assert m.undo()
+        assert st.undo() == "mold"
         np.testing.assert_array_equal(m.rest, rig.mask.control_points)
-        assert not m.undo()
+        assert st.undo() is None
         assert not np.array_equal(after_one, rig.mask.control_points)
+        assert st.redo() == "mold"
+        np.testing.assert_array_equal(m.rest, after_one)
         # A grab that moves nothing leaves no undo step.
+        n = len(st.history.undo_stack)
+        before = st.begin()
         m.begin_drag((2, 3), self.CAM.forward())
         m.end_drag()
-        assert not m.can_undo
+        st.commit("mold", before)
+        assert len(st.history.undo_stack) == n
 
     def test_molded_mask_with_a_pose(self, rig, face, mesh):
         st = EditorState(face)
@@ -298,8 +317,115 @@ class TestMolder:
 def test_frame_lengths_warnings_are_not_raised(rig):
     """A script recorded in the editor never starts a move away from the current length."""
     k = Keyframes(rig)
-    k.record({("AU1", 0): 0.1}, 2)
-    k.record({("AU1", 0): 0.02, ("AU12", 1): 0.1}, 2)
+    k.append(2, {("AU1", 0): 0.1})
+    k.append(2, {("AU1", 0): 0.02, ("AU12", 1): 0.1})
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        k.frames()
+        frames(k)
+
+
+class TestTimeline:
+    def test_insert_move_delete_keys(self, rig):
+        k = Keyframes(rig)
+        smile = {("AU12", 0): 0.15}
+        k.insert(10, smile)
+        k.insert(4, {("AU1", 0): 0.1})
+        assert [key.frame for key in k.keys] == [4, 10] and k.selected == 0
+        k.insert(4, {("AU1", 0): 0.12})  # a key at the same frame is replaced
+        assert len(k.keys) == 2 and k.keys[0].pose[("AU1", 0)] == 0.12
+        k.move(1, 20)
+        assert k.pose(20) == rig.check_pose(smile) and k.n_frames == 21
+        with pytest.raises(InputError, match="between its neighbours"):
+            k.move(1, 4)  # may not pass the key before it
+        with pytest.raises(InputError):
+            k.move(0, 0)  # frame 0 is the rest face
+        k.delete(0)
+        assert [key.frame for key in k.keys] == [20]
+
+    def test_frames_are_computed_on_demand(self, rig):
+        """A long script costs its keys, not its frames: frame 10^7 alone, exactly."""
+        from facerender.motion import Move, Scene, Script, Timeline
+
+        long = Script((Scene(10**7, (Move(0, "AU12", 0.0, 0.2),)),))
+        k = Keyframes(rig)
+        k.load(long)
+        assert k.n_frames == 10**7 + 1
+        assert k.pose(10**7)[("AU12", 0)] == 0.2
+        assert k.pose(5 * 10**6) == Timeline(long, rig).pose(5 * 10**6)
+
+    def test_a_script_past_the_limit_is_refused(self, rig):
+        from facerender.motion import Move, Scene, Script
+
+        k = Keyframes(rig)
+        k.insert(3, {})
+        with pytest.raises(InputError, match="at most"):
+            k.load(Script((Scene(10**15, (Move(0, "AU12", 0.0, 0.2),)),)))
+        assert [key.frame for key in k.keys] == [3]  # nothing changed
+        assert MAX_FRAMES < 10**15
+
+
+class TestTypedLengths:
+    @pytest.mark.parametrize("text", ["0,05", "1e309", "", "nan", "inf", " ", "0.05x", "-0.01", "0.3"])
+    def test_refused(self, text):
+        with pytest.raises(InputError, match="AU1L"):
+            parse_length(text, "AU1L", 0.2)
+
+    @pytest.mark.parametrize("text,z", [("0.05", 0.05), (" .1 ", 0.1), ("2e-2", 0.02), ("0", 0.0), (0.2, 0.2)])
+    def test_read(self, text, z):
+        assert parse_length(text, "AU1L", 0.2) == z
+
+
+class TestUndo:
+    def test_every_edit_round_trips(self, face, rig):
+        st = EditorState(face)
+        with st.edit("AU12L"):
+            st.zippers.set_length(("AU12", 0), 0.1)
+        with st.edit("symmetry"):
+            st.zippers.set_symmetry("AU12", True)
+        with st.edit("key"):
+            st.keyframes.insert(12, st.zippers.pose())
+        with st.edit("mute"):
+            st.mix.set(rig, "AU12", "mute", True)
+        after = st.snapshot()
+        assert st.shown_pose()[("AU12", 0)] == 0.0 and st.zippers.lengths[("AU12", 0)] == 0.1
+        for what in ("mute", "key", "symmetry", "AU12L"):
+            assert st.undo() == what
+        assert st.zippers.lengths == rig.rest_pose() and not st.keyframes.keys
+        for what in ("AU12L", "symmetry", "key", "mute"):
+            assert st.redo() == what
+        assert st.snapshot().same(after)
+
+    def test_a_failed_edit_changes_nothing(self, face, rig):
+        st = EditorState(face)
+        st.zippers.set_length(("AU2", 0), 0.1)
+        with pytest.raises(InputError):
+            with st.edit("bad"):
+                st.zippers.set_length(("AU2", 1), 0.2)
+                st.keyframes.insert(-1, {})
+        assert st.zippers.lengths[("AU2", 1)] == 0.0 and not st.history.can_undo
+
+
+class TestPoses:
+    def test_library_blend_mirror(self, rig):
+        from facerender.editor.poses import Mix, PoseLibrary, blend, mirror
+
+        lib = PoseLibrary(rig)
+        a = rig.check_pose({("AU12", 0): 0.2, ("AU1", 1): 0.1})
+        lib.save("smirk", a)
+        assert lib.get("smirk") == a
+        b = lib.get("smirk")
+        half = blend(rig, rig.rest_pose(), b, 0.5)
+        assert half[("AU12", 0)] == pytest.approx(0.1) and blend(rig, rig.rest_pose(), b, 1.0) == a
+        m = mirror(rig, a, "R")
+        assert m[("AU12", 1)] == 0.2 and m[("AU1", 1)] == 0.0
+        assert mirror(rig, a, "L")[("AU1", 0)] == 0.1
+        back = PoseLibrary(rig)
+        back.read_json(lib.to_json())
+        assert back.get("smirk") == a
+        with pytest.raises(InputError, match="pose name"):
+            lib.save("../x", a)
+        with pytest.raises(InputError, match="weight"):
+            blend(rig, a, b, 1.5)
+        mix = Mix()
+        mix.set(rig, "AU1", "solo", True)
+        assert mix.apply(a)[("AU12", 0)] == 0.0 and mix.apply(a)[("AU1", 1)] == 0.1

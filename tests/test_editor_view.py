@@ -88,25 +88,3 @@ class TestWorkdirs:
             w.resolve("sub/nope.scr", suffix=".scr")
         with pytest.raises(InputError, match="not an existing folder"):
             Workdirs([tmp_path / "missing"])
-
-
-class TestPageCamera:
-    def test_axes_match_viser_transforms(self):
-        import viser.transforms as vtf
-
-        from facerender.editor.view import camera_forward, camera_up
-
-        rng = np.random.default_rng(7)
-        for q in rng.normal(size=(20, 4)):
-            q = q / np.linalg.norm(q)
-            m = vtf.SO3(q).as_matrix()
-            np.testing.assert_allclose(camera_forward(q), m[:, 2], atol=BASIS_ATOL)
-            np.testing.assert_allclose(camera_up(q), -m[:, 1], atol=BASIS_ATOL)
-
-    def test_front_camera(self):
-        from facerender.editor.view import camera_forward, camera_up
-
-        # The pose viser reports for a camera at -y looking at the origin, z up.
-        q = [np.sqrt(0.5), -np.sqrt(0.5), 0.0, 0.0]
-        np.testing.assert_allclose(camera_forward(q), [0, 1, 0], atol=BASIS_ATOL)
-        np.testing.assert_allclose(camera_up(q), [0, 0, 1], atol=BASIS_ATOL)

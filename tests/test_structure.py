@@ -15,7 +15,7 @@ import facerender
 #: The model (files -> model -> shape per frame): SPEC.md's data flow, STYLE.md.
 MODEL = ("facerender.files", "facerender.skin", "facerender.muscles", "facerender.motion", "facerender.face")
 #: What the model must never import.
-FORBIDDEN = ("mitsuba", "drjit", "viser", "facerender.render", "facerender.editor", "facerender.jobs",
+FORBIDDEN = ("mitsuba", "drjit", "viser", "websockets", "facerender.render", "facerender.editor", "facerender.jobs",
              "facerender.lookdev", "facerender.cli")
 
 

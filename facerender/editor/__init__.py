@@ -4,5 +4,6 @@
   keyframes -> Script, spline-molder picking and constant-depth drags, undo
 - ``view``     the sphere camera and the 3D cursor's ray arithmetic
 - ``workdirs`` the only folders the page may read and write
-- ``app``      :class:`EditorApp`, the viser page drawn from the state
+- ``app``      :class:`EditorApp`: the state, its tabs (``tabs``), the drawing and the server composed
+- ``server``   the loopback web server (token, Origin and Host checks); ``static`` the page
 """

@@ -66,7 +66,8 @@ class EditorApp:
         self.player = Player(self.lock)
         self.zippers = ZippersTab(state, self.drawing, self.view_tab, page)
         self.poses = PosesTab(state, self.drawing, workdirs, page)
-        self.keys = KeysTab(state, self.drawing, workdirs, self.player, page, on_error=self.bug)
+        self.keys = KeysTab(state, self.drawing, workdirs, self.player, page, on_error=self.bug,
+                            send_view=self.send_view)
         self.molder = MolderTab(state, self.drawing, workdirs, page)
         self.render = RenderTab(state, self.view_tab, workdirs, page, self.lock, on_error=self.bug)
         self.history = HistoryTab(state, self.drawing, page)
@@ -77,7 +78,9 @@ class EditorApp:
                 if name in self.routes:
                     raise RuntimeError(f"two tabs answer {name!r}")
                 self.routes[name] = fn
-        self.drawing.after = self.send_view
+        #: Messages answered by the control points alone (a drag's moves): the rest of the
+        #: state is sent when the drag ends, so a move costs the page one draw.
+        self.quiet = {"drag", "mdrag"}
         if serve:
             self.server = PageServer(self.on_message, self.on_connect, self.on_disconnect, page_files(), host, port)
 
@@ -123,7 +126,8 @@ class EditorApp:
                 raise InputError(f"unknown message {msg.type!r}")
             with self.lock:
                 result = fn(msg, client)
-                self.send_view()
+                if msg.type not in self.quiet:
+                    self.send_view()
             return result
         except InputError as exc:
             self.page.notify(str(exc), "error", field=field if isinstance(field, str) else None, client=client)

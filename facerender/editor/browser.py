@@ -1,9 +1,11 @@
 """Drive the editor's page in a real browser: Debian's chromium under Playwright.
 
-Used by the end-to-end test, the documentation's screenshots and the benchmark; the
+Used by the browser tests, the documentation's screenshots and the benchmark; the
 editor itself never needs it. Playwright's own browser download does not work on our
 machines, so it launches ``/usr/bin/chromium`` (``make browser`` installs it) with
-software WebGL (SwiftShader).
+software WebGL (SwiftShader) and software compositing (SwiftShader compositing a changing
+page stalls frames for seconds on a loaded two-core machine; the CPU compositor does not). The page's content security policy forbids ``eval``;
+Playwright's own evaluation is let through (``bypass_csp``), the page's scripts are not.
 """
 
 from __future__ import annotations
@@ -14,15 +16,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .view import camera_forward, camera_up, project
+from ..camera import Camera, project
 
-__all__ = ["CHROMIUM", "CHROMIUM_ARGS", "open_page", "wait_for", "canvas_box", "screen_point", "mouse_drag",
-           "close_notifications"]
+__all__ = ["CHROMIUM", "CHROMIUM_ARGS", "open_page", "wait_for", "page_camera", "screen_point", "mouse_drag",
+           "canvas_box"]
 
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = [
     "--no-sandbox", "--headless=new", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run",
+    "--disable-background-networking", "--disable-gpu-compositing", "--disable-component-update", "--disable-sync", "--no-first-run",
 ]
 
 
@@ -33,48 +35,54 @@ def wait_for(cond, timeout: float = 20.0, what: str = "condition"):
         value = cond()
         if value:
             return value
-        time.sleep(0.05)
+        time.sleep(0.03)
     raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
 @contextlib.contextmanager
-def open_page(app, viewport=(800, 600)):
-    """Open the editor in headless chromium; yields ``(page, client)`` once the page has
-    connected and taken the editor's camera."""
+def open_page(url: str, viewport=(1280, 800), query: str = ""):
+    """Open the editor at ``url`` in headless chromium; yields the Playwright page once
+    the face is drawn."""
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
         try:
-            page = browser.new_page(viewport={"width": viewport[0], "height": viewport[1]})
-            page.goto(app.url)
-            client = wait_for(lambda: next(iter(app.server.get_clients().values()), None), what="the page to connect")
-            wait_for(lambda: np.allclose(client.camera.position, app.camera.position(), atol=1e-3), what="the camera")
-            yield page, client
+            ctx = browser.new_context(viewport={"width": viewport[0], "height": viewport[1]}, bypass_csp=True)
+            page = ctx.new_page()
+            page.goto(url + query)
+            page.wait_for_function("window.__editor && window.__editor.drawn > 0 && window.__editor.state()",
+                                   timeout=60000)
+            time.sleep(0.3)
+            yield page
         finally:
             browser.close()
 
 
 def canvas_box(page) -> dict:
-    """The 3D canvas's box in page pixels (the largest canvas on the page)."""
-    return page.evaluate(
-        """() => { let best = null, area = 0;
-                   for (const c of document.querySelectorAll('canvas')) {
-                     const r = c.getBoundingClientRect();
-                     if (r.width * r.height > area) { area = r.width * r.height; best = r; } }
-                   return {x: best.x, y: best.y, width: best.width, height: best.height}; }"""
-    )
+    """The 3D canvas' box in page pixels."""
+    return page.evaluate("() => { const r = document.getElementById('canvas').getBoundingClientRect();"
+                         " return {x: r.x, y: r.y, width: r.width, height: r.height}; }")
 
 
-def screen_point(client, box: dict, point) -> tuple[float, float]:
+def page_camera(page) -> tuple[Camera, tuple[int, int]]:
+    """The page's camera and canvas size, as the page sends them."""
+    c = page.evaluate("() => { const v = window.__editor.view, c = v.camera, t = v.canvas;"
+                      " return {pos: c.position.toArray(), fov: c.fov, w: t.clientWidth, h: t.clientHeight,"
+                      " dir: c.getWorldDirection(c.position.clone()).toArray()}; }")
+    pos = np.asarray(c["pos"])
+    return Camera(tuple(pos), tuple(pos + np.asarray(c["dir"])), (0.0, 0.0, 1.0), c["fov"]), (c["w"], c["h"])
+
+
+def screen_point(page, point) -> tuple[float, float]:
     """Page pixel where the page's camera shows the object-space ``point``."""
-    cam = client.camera
-    xy = project(np.asarray(point, dtype=np.float64), cam.position, camera_forward(cam.wxyz), camera_up(cam.wxyz),
-                 np.degrees(cam.fov), cam.image_width, cam.image_height)
+    cam, size = page_camera(page)
+    box = canvas_box(page)
+    xy = project(cam, np.asarray(point, dtype=np.float64), size)
     return float(box["x"] + xy[0]), float(box["y"] + xy[1])
 
 
-def mouse_drag(page, start, end, steps: int = 15, pause: float = 0.03) -> None:
+def mouse_drag(page, start, end, steps: int = 15, pause: float = 0.02) -> None:
     """Press at ``start``, move in ``steps`` to ``end``, release: a real mouse drag."""
     page.mouse.move(*start)
     page.mouse.down()
@@ -83,10 +91,3 @@ def mouse_drag(page, start, end, steps: int = 15, pause: float = 0.03) -> None:
         time.sleep(pause)
     time.sleep(0.2)
     page.mouse.up()
-
-
-def close_notifications(page) -> None:
-    """Close the page's notifications (viser's "software WebGL" warning) for a clean shot."""
-    for button in page.locator(".mantine-Notification-closeButton").all():
-        with contextlib.suppress(Exception):
-            button.click(timeout=2000)

@@ -140,7 +140,8 @@ class Drawing:
         self.version += 1
         st = self.state
         cp = st.control_points()
-        self.page.binary({"t": "cp", "seq": seq, "version": self.version},
+        lengths = {st.rig.zipper(k).label: z for k, z in st.zippers.lengths.items()}
+        self.page.binary({"t": "cp", "seq": seq, "version": self.version, "lengths": lengths},
                          {"cp": cp.astype(np.float32)}, client=client, slot="cp")
         moving = [p for p in st.face_now().parts if p.moves and p.name != "skin"]
         if moving:

@@ -101,8 +101,9 @@ class Keyframes:
         return self._timeline[1]
 
     def pose(self, frame) -> dict:
-        """Frame ``frame``'s full pose (closed form; frame 0 and no keys: the rest face)."""
-        k = check_frame(frame, "frame", 0, self.n_frames - 1)
+        """Frame ``frame``'s full pose (closed form; frame 0 and no keys: the rest face;
+        after the last key, the last key's pose held)."""
+        k = min(check_frame(frame, "frame"), self.n_frames - 1)
         if not self.keys or k == 0:
             return self.rig.rest_pose()
         return self.timeline().pose(k)

@@ -34,8 +34,6 @@ __all__ = [
     "constant_depth_point",
     "ray_line_parameter",
     "project",
-    "camera_forward",
-    "camera_up",
 ]
 
 _PHI_LIMIT = 89.0
@@ -197,23 +195,3 @@ def project(points, camera_position, camera_forward, camera_up, fov_deg, width, 
     pos = np.asarray(camera_position, dtype=np.float64)
     cam = Camera(tuple(pos), tuple(pos + _unit(camera_forward)), tuple(camera_up), float(fov_deg))
     return _project(cam, points, (width, height))
-
-
-def _rotation(wxyz) -> np.ndarray:
-    """(3, 3) rotation matrix of a unit quaternion (w, x, y, z)."""
-    w, x, y, z = np.asarray(wxyz, dtype=np.float64) / np.linalg.norm(wxyz)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
-
-
-def camera_forward(wxyz) -> np.ndarray:
-    """(3,) view direction of a page's camera (viser's OpenCV convention: +z forward)."""
-    return _rotation(wxyz)[:, 2]
-
-
-def camera_up(wxyz) -> np.ndarray:
-    """(3,) up direction of a page's camera (OpenCV convention: -y is up)."""
-    return -_rotation(wxyz)[:, 1]

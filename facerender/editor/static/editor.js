@@ -14,10 +14,11 @@ const view = new FaceView(canvas);
 const app = document.getElementById("app");
 const panel = new Panel(document.getElementById("tabs"), document.getElementById("pages"), send, () => cam());
 const timeline = new Timeline(document.getElementById("timeline"), send, panel);
+window.__panelShow = () => { if (state) { panel.show(state); timeline.show(state); } };
 let state = null, hello = null;
 
 // The bench and the tests read this.
-const perf = window.__editor = { latency: [], latencyFirst: [], drawn: 0, state: () => state, view, connected: false,
+const perf = window.__editor = { latency: [], latencyFirst: [], trace: [], dispatch: [], drawn: 0, state: () => state, view, connected: false,
   bench: new URLSearchParams(location.search).has("bench") };
 
 // -- the camera: on a sphere about the target (thesis 4.3, Scamera) -----------------------
@@ -68,9 +69,12 @@ ws.onmessage = (ev) => {
   if (typeof ev.data !== "string") {
     const [head, a] = unpack(ev.data);
     if (head.t === "cp") {
+      const got = performance.now();
+      if (hello) view.lengths = head.lengths;
       view.setControlPoints(a.cp);
       const mine = head.seq != null && head.seq === drag.inflight?.seq;
-      view.draw(perf.bench && mine);
+      view.draw(perf.bench && mine, !mine);
+      if (mine) perf.trace.push([got - drag.inflight.sent, performance.now() - got]);
       perf.drawn += 1;
       if (mine) {
         const now = performance.now();
@@ -101,7 +105,7 @@ function px(e) { const r = canvas.getBoundingClientRect(); return [e.clientX - r
 function sendDrag() {
   if (drag.inflight || !drag.pending) return;
   drag.seq += 1;
-  drag.inflight = { seq: drag.seq, t: drag.lastPending, t0: drag.firstPending };
+  drag.inflight = { seq: drag.seq, t: drag.lastPending, t0: drag.firstPending, sent: performance.now() };
   send({ t: drag.mode === "mold" ? "mdrag" : "drag", px: drag.pending, seq: drag.seq });
   drag.pending = null;
 }
@@ -135,8 +139,12 @@ canvas.addEventListener("pointermove", (e) => {
     send({ t: "press", cam: cam(), px: drag.press, move: [p[0] - drag.press[0], p[1] - drag.press[1]] });
   }
   if (drag.mode === "grab" || drag.mode === "zipper" || drag.mode === "mold") {
-    if (!drag.pending) drag.firstPending = e.timeStamp;
-    drag.pending = p; drag.lastPending = e.timeStamp;
+    // Latency counts from when the page is told of the move (the handler); the browser's
+    // own delay before that (input aligned to its frames) is kept apart in perf.dispatch.
+    const now = performance.now();
+    perf.dispatch.push(now - e.timeStamp);
+    if (!drag.pending) drag.firstPending = now;
+    drag.pending = p; drag.lastPending = now;
     sendDrag();
   } else if (drag.mode === "orbit") {
     orbit.theta -= dx * 0.3; orbit.phi = Math.max(-89, Math.min(89, orbit.phi + dy * 0.3));

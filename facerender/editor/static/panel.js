@@ -39,7 +39,11 @@ export class Panel {
   // A text box whose value the state owns; Enter or leaving it sends what was typed.
   box(field, onsend, attrs = {}) {
     const input = h("input", { class: "num", "data-field": field, ...attrs });
-    const go = () => { input.dataset.dirty = ""; onsend(input.value); };
+    const go = () => {
+      input.dataset.dirty = ""; input.classList.remove("bad");
+      if (this.errs[field]) this.errs[field].textContent = "";
+      onsend(input.value);
+    };
     input.addEventListener("keydown", (e) => { if (e.key === "Enter") go(); });
     input.addEventListener("change", go);
     input.addEventListener("input", () => { input.dataset.dirty = "1"; });

@@ -45,7 +45,7 @@ const SKIN_NORMAL = /* glsl */`
 export class FaceView {
   constructor(canvas) {
     this.canvas = canvas;
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: false });
     this.renderer.setPixelRatio(1);
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(0x30343a);
@@ -301,12 +301,14 @@ export class FaceView {
     }
   }
 
-  draw(finish = false) {
+  // A frame. ``labels`` moves the HTML labels too (a DOM change costs the browser a
+  // repaint: a drag's frames leave them, the next full frame places them).
+  draw(finish = false, labels = true) {
     this.resize();
     this.camera.updateMatrixWorld();
     this.placeMarkers();
     this.renderer.render(this.scene, this.camera);
     if (finish) this.renderer.getContext().finish();
-    this.drawLabels();
+    if (labels) this.drawLabels();
   }
 }

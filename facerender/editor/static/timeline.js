@@ -21,7 +21,7 @@ export class Timeline {
   }
 
   resize() { this.canvas.width = this.canvas.clientWidth || 800; this.draw(); }
-  span() { const n = this.s ? this.s.n_frames - 1 : 0; return Math.max(24, Math.ceil(n * 1.08)); }
+  span() { const n = this.s ? Math.max(this.s.n_frames - 1, this.s.frame) : 0; return Math.max(24, Math.ceil(n * 1.08)); }
   x(f) { return 12 + (f / this.span()) * (this.canvas.width - 24); }
   frameAt(e) {
     const r = this.canvas.getBoundingClientRect();
@@ -39,7 +39,7 @@ export class Timeline {
     const i = this.keyAt(e);
     this.drag = i == null ? { scrub: true } : { index: i, from: this.s.keys[i].frame, to: this.s.keys[i].frame };
     if (i != null) this.send({ t: "key_select", index: i });
-    else this.send({ t: "frame", k: Math.min(this.frameAt(e), this.s.n_frames - 1), field: "tl-frame" });
+    else this.send({ t: "frame", k: this.frameAt(e), field: "tl-frame" });
   }
   move(e) {
     if (!this.drag) {
@@ -47,7 +47,7 @@ export class Timeline {
       this.info.textContent = i == null ? this.summary() : `key ${i + 1} at frame ${this.s.keys[i].frame}: ${this.s.keys[i].pose}`;
       return;
     }
-    if (this.drag.scrub) { this.send({ t: "frame", k: Math.min(this.frameAt(e), this.s.n_frames - 1), field: "tl-frame" }); return; }
+    if (this.drag.scrub) { this.send({ t: "frame", k: this.frameAt(e), field: "tl-frame" }); return; }
     this.drag.to = Math.max(1, this.frameAt(e)); this.draw();
   }
   up(e) {

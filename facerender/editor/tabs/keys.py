@@ -72,9 +72,10 @@ class KeysTab:
     """Parameters: ``state`` (EditorState), ``drawing`` (Drawing), ``workdirs`` (Workdirs),
     ``player`` (Player), ``page`` (Page), ``on_error`` (callable(exc), the app's report)."""
 
-    def __init__(self, state, drawing, workdirs, player, page, on_error=None):
+    def __init__(self, state, drawing, workdirs, player, page, on_error=None, send_view=None):
         self.state, self.drawing, self.workdirs, self.player, self.page = state, drawing, workdirs, player, page
-        self.on_error = on_error
+        self.on_error, self.send_view = on_error, send_view
+        self._viewed = 0.0
         self.frame = 0
         self.loop = False
 
@@ -126,7 +127,7 @@ class KeysTab:
         self.show(self.keys.keys[i].frame)
 
     def scrub(self, msg, client) -> None:
-        self.show(check_frame(msg.raw("k"), "frame", 0, self.keys.n_frames - 1))
+        self.show(check_frame(msg.raw("k"), "frame"))
 
     def play(self, msg, client) -> None:
         fps = msg.number("fps", 1, MAX_FPS)
@@ -135,7 +136,15 @@ class KeysTab:
             raise InputError("no keyframes to play; add one first")
         n = self.keys.n_frames
         first = self.frame if 0 <= self.frame < n - 1 else 0
-        self.player.start(n, fps, self.loop, self.show, first, self.on_error)
+        self.player.start(n, fps, self.loop, self.play_frame, first, self.on_error)
+
+    def play_frame(self, k: int) -> None:
+        """A frame while playing; the panel and the playhead are told 10 times a second."""
+        self.show(k)
+        now = time.perf_counter()
+        if self.send_view is not None and (now - self._viewed > 0.1 or k == self.keys.n_frames - 1):
+            self._viewed = now
+            self.send_view()
 
     def stop(self) -> None:
         self.player.stop()
