@@ -22,15 +22,15 @@ browser:
 	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null) \
 	  || echo "warning: could not install chromium; the browser test will be skipped"; }
 
-# Node.js and the Khronos glTF-Validator (npm gltf-validator, pinned in package.json) for
-# the glTF export tests, into the checkout's node_modules/.
+# Node.js, three.js (the editor's page: `facerender edit` needs it) and the Khronos
+# glTF-Validator (the glTF export tests), pinned in package.json, into node_modules/.
 NODE_STAMP := node_modules/.installed
 
 node: $(NODE_STAMP)
 
 $(NODE_STAMP): package.json
 	@command -v npm >/dev/null 2>&1 || { \
-	  echo "installing Debian's nodejs and npm for the glTF validator"; \
+	  echo "installing Debian's nodejs and npm for three.js and the glTF validator"; \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq nodejs npm >/dev/null; }
 	npm install --no-audit --no-fund --silent
 	touch $(NODE_STAMP)
@@ -41,7 +41,16 @@ demo: setup
 test: setup browser node
 	$(BIN)/python -m pytest -q
 
-bench: setup
+# The Cycles comparison (bench/bench_cycles.py) runs Blender's bpy 4.5 in its own venv: bpy
+# pins numpy < 2, which our colour-science does not take. pyoidn: the bench's denoised rows.
+CYCLES := .venv-cycles
+$(CYCLES)/.installed:
+	test -x $(CYCLES)/bin/python || $(PY) -m venv $(CYCLES)
+	$(CYCLES)/bin/python -m pip install --quiet 'bpy>=4.5,<4.6'
+	touch $@
+
+bench: setup $(CYCLES)/.installed
+	$(BIN)/python -m pip install --quiet -e '.[bench]'
 	$(BIN)/python -m bench
 
 clean:

@@ -15,6 +15,7 @@ import numpy as np
 from .. import __version__
 from ..camera import Camera
 from ..errors import InputError
+from ..limits import check_finite
 from .exr import zipper_attr
 from .materials import part_bsdf
 from .mesh import MeshUpdater
@@ -23,7 +24,7 @@ from .scene import build_scene_dict, fit_camera, load_scene, sampler_dict
 from .settings import AOVS, RenderSettings
 from .setup import current_variant
 
-__all__ = ["FaceRenderer", "as_camera"]
+__all__ = ["FaceRenderer", "as_camera", "screen_scale"]
 
 
 class FaceRenderer:
@@ -35,6 +36,9 @@ class FaceRenderer:
     settings : RenderSettings
     camera : Camera or (origin, target, up, fov), optional
         None frames the rest face with the scene's camera.
+    spec : SceneSpec, optional
+        A scene already read (and changed: a stimulus view turns it,
+        :func:`facerender.render.views.turned_scene`); None loads ``settings.scene``.
 
     Raises
     ------
@@ -43,7 +47,7 @@ class FaceRenderer:
         another variant than ``settings.variant``.
     """
 
-    def __init__(self, face, settings: RenderSettings, camera=None):
+    def __init__(self, face, settings: RenderSettings, camera=None, spec=None):
         import mitsuba as mi
 
         self.variant = current_variant()
@@ -52,12 +56,19 @@ class FaceRenderer:
                                f"call facerender.render.setup({settings.variant!r}) first")
         self._mi = mi
         self.settings = settings
-        self.face = face
-        self.spec = load_scene(settings.scene)
+        self.spec = spec if spec is not None else load_scene(settings.scene)
         rest = face.shape(None)
         #: The scene's own framing of the rest face (``camera`` overrides it).
         self.default_camera = fit_camera(self.spec, rest.bounds(), settings.width / settings.height)
         self.camera = as_camera(camera) if camera is not None else self.default_camera
+        if settings.adaptive:
+            # The skin tessellated for what this camera and film see of it (the nearer of
+            # the scene's framing and the camera asked for): fewer triangles, a faster BVH.
+            ppu = max(screen_scale(c, rest.bounds(), settings.height) for c in (self.default_camera, self.camera))
+            face = face.for_screen(ppu)
+            rest = face.shape(None)
+        #: The face rendered (``face`` itself, or its tessellation for this screen).
+        self.face = face
         d, moving = self.scene_dict(rest)
         # Deterministic loading: on several threads (parallel) the emitters and shapes come
         # out in a varying order, and the merging of identical objects (optimize) varies
@@ -116,7 +127,10 @@ class FaceRenderer:
     def render_beauty(self, seed: int | None = None) -> np.ndarray:
         """(H, W, 4) float32 RGBA of the scene as it is (``seed`` default the settings')."""
         img = self._mi.render(self.scene, spp=self.settings.spp, seed=self.settings.seed if seed is None else int(seed))
-        return np.array(img, dtype=np.float32)
+        rgba = np.array(img, dtype=np.float32)
+        check_finite(rgba, "the scene renders pixels that are not finite (check its radiance and camera)",
+                     self.spec.path)
+        return rgba
 
     def render_aovs(self) -> dict:
         """{name: (H, W, k)} from the aov-only pass ({} when no AOVs were asked for)."""
@@ -124,6 +138,7 @@ class FaceRenderer:
             return {}
         img = np.array(self._mi.render(self.scene, integrator=self.aov_integrator, spp=self._aov_spp,
                                        seed=self.settings.seed), dtype=np.float32)
+        check_finite(img, "the scene's AOV pass gives values that are not finite", self.spec.path)
         out, i = {}, 0
         for name in self.settings.aovs:
             k = 1 if name == "depth" else 3
@@ -143,6 +158,15 @@ class FaceRenderer:
         attrs.update(variant=self.variant, spp=int(self.settings.spp), seed=int(self.settings.seed),
                      scene=self.spec.name, software=f"facerender {__version__} / Mitsuba {self._mi.__version__}")
         return attrs
+
+
+def screen_scale(camera: Camera, bounds, height: int) -> float:
+    """Pixels per mask unit at the centre of ``bounds`` ((2, 3)) seen by ``camera`` on a
+    film ``height`` pixels high (:func:`facerender.skin.adaptive.pixels_per_unit`)."""
+    from ..skin.adaptive import pixels_per_unit
+
+    centre = np.asarray(bounds, float).mean(axis=0)
+    return pixels_per_unit(height, camera.fov, float(np.linalg.norm(np.asarray(camera.origin) - centre)))
 
 
 def as_camera(camera) -> Camera:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import InputError
+from ..limits import MAX_SPP
 
 __all__ = ["AOVS", "PRESETS", "RenderSettings", "MAX_SIDE"]
 
@@ -42,6 +43,10 @@ class RenderSettings:
         Path length; None takes the scene file's.
     density : int or None
         Tessellation density (vertices); None takes the skin's default.
+    adaptive : bool
+        Tessellate the skin for this camera and resolution (:mod:`facerender.skin.adaptive`:
+        about a sixth of the triangles at 512x512, the same silhouette and trims); False
+        renders the face's own (uniform) tessellation.
     """
 
     width: int = 512
@@ -55,14 +60,17 @@ class RenderSettings:
     aov_spp: int = 4
     max_depth: int | None = None
     density: int | None = None
+    adaptive: bool = True
 
     def __post_init__(self):
         if not (isinstance(self.width, int) and isinstance(self.height, int) and self.width > 0 and self.height > 0):
             raise InputError(f"resolution must be positive integers, got {self.width}x{self.height}")
         if self.width > MAX_SIDE or self.height > MAX_SIDE:
             raise InputError(f"resolution {self.width}x{self.height} is larger than {MAX_SIDE} pixels a side")
-        if not (isinstance(self.spp, int) and self.spp > 0):
-            raise InputError(f"--spp must be a positive integer, got {self.spp!r}")
+        if not (isinstance(self.spp, int) and 0 < self.spp <= MAX_SPP):
+            raise InputError(f"--spp must be an integer in 1..{MAX_SPP}, got {self.spp!r}")
+        if not (isinstance(self.aov_spp, int) and 0 < self.aov_spp <= MAX_SPP):
+            raise InputError(f"the AOV pass' spp must be an integer in 1..{MAX_SPP}, got {self.aov_spp!r}")
         if not (isinstance(self.seed, int) and 0 <= self.seed < 2**32):
             raise InputError(f"--seed must be an integer in [0, 2^32), got {self.seed!r}")
         if self.rfilter not in ("box", "gaussian"):
