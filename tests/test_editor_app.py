@@ -114,7 +114,7 @@ class TestFiles:
         (tmp_path / "work" / "huge.scr").write_text("1\n1000000000000000\n1\n0 AU12 0 0.2\n")
         app.handle({"t": "key_insert", "frame": 5})
         app.handle({"t": "script_load", "path": "huge.scr"})
-        assert "at most" in notes(app)[-1]["text"]
+        assert notes(app)[-1]["level"] == "error" and "huge.scr" in notes(app)[-1]["text"]
         assert [k.frame for k in app.state.keyframes.keys] == [5]
 
     def test_malformed_script_names_file_and_line(self, app, tmp_path):

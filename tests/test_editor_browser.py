@@ -200,7 +200,7 @@ def test_a_huge_script_is_refused_and_the_server_answers(editor, page):
     page.get_by_role("tab", name="Keys").click()
     field(page, "script_save-path").fill("huge.scr")
     page.locator('[data-tab="Keys"]').get_by_role("button", name="load").click()
-    page.get_by_text("the editor opens at most").first.wait_for(timeout=15000)
+    page.locator("#status .error", has_text="huge.scr").first.wait_for(timeout=15000)
     assert psutil.Process().memory_info().rss - rss < 50e6
     page.get_by_role("tab", name="Zippers").click()
     field(page, "AU2R").fill("0.05")

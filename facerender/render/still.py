@@ -79,7 +79,7 @@ def shoot_in_passes(face, pose, settings: RenderSettings, camera=None, progress=
     with LOCK:
         r = renderer_for(face, each)
         r.set_camera(r.default_camera if camera is None else as_camera(camera))
-        shape = face.shape(full)
+        shape = r.face.shape(full)  # the renderer's face (its skin may be tessellated for its screen)
         r.update(shape)
         for i in range(n):
             if cancelled is not None and cancelled():
