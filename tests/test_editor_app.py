@@ -286,3 +286,68 @@ class TestCommand:
 
         assert main(["edit", "--no-browser", *argv]) == 2
         assert message in capsys.readouterr().err
+
+
+class TestAuEditor:
+    def project(self, app, points):
+        from facerender.camera import Camera, project
+
+        c = cam(app)
+        return project(Camera(tuple(c["pos"]), tuple(c["target"]), (0, 0, 1), c["fov"]), points, (800, 600))
+
+    def test_build_save_validate_pose(self, app, tmp_path):
+        import subprocess
+        import sys
+
+        st = app.state
+        app.handle({"t": "au_new", "number": 30, "symmetry": "OFF"})
+        rest_cp = st.control_points().copy()
+        for rc in ((9, 10), (9, 11)):  # the left lip corner region
+            app.handle({"t": "au_pick", "cam": cam(app), "px": self.project(app, st.control_points()[rc]).tolist()})
+        assert st.draft.muscles[0].points == ((9, 10), (9, 11))
+        # Aim it: a drag from the point straight up the screen.
+        p = st.control_points()[9, 10]
+        a, b = self.project(app, [p, p + [0, 0, 0.1]])
+        app.handle({"t": "au_dpress", "cam": cam(app), "px": a.tolist()})
+        app.handle({"t": "au_ddrag", "px": b.tolist(), "seq": 1})
+        app.handle({"t": "au_drelease"})
+        np.testing.assert_allclose(st.draft.muscles[0].direction, [0, 0, 1], atol=0.05)
+        app.handle({"t": "au_set", "name": "mobility", "value": "0.8"})
+        app.handle({"t": "au_set", "name": "mobility", "value": "0,8", "field": "au-mobility"})  # refused
+        assert notes(app)[-1]["field"] == "au-mobility" and st.draft.muscles[0].mobility == 0.8
+        app.handle({"t": "au_set", "name": "test", "value": "0.1"})
+        moved = st.control_points()
+        assert moved[9, 10, 2] - rest_cp[9, 10, 2] == pytest.approx(0.8 * 0.1, abs=1e-9)  # up by mobility * z
+        # The test zipper pulls both sides: the right mirrors the left (column 15 - c, x negated).
+        np.testing.assert_allclose(moved[9, 5] - rest_cp[9, 5], (moved[9, 10] - rest_cp[9, 10]) * [-1, 1, 1], atol=1e-9)
+        np.testing.assert_array_equal(moved[2, 3], rest_cp[2, 3])  # the brow does not move
+        app.handle({"t": "undo"})
+        assert st.draft.test == 0.0
+        app.handle({"t": "au_save", "path": "face.file"})
+        assert app.errors == [], app.errors
+        work = tmp_path / "work"
+        assert (work / "au30" / "au30.au").is_file() and (work / "au30" / "AU30L_0.mus").is_file()
+        run = lambda *a: subprocess.run([sys.executable, "-m", "facerender", *a], capture_output=True, text=True,
+                                        timeout=300)
+        r = run("validate", str(work / "face.file"))
+        assert r.returncode == 0, r.stdout + r.stderr
+        r = run("pose", "--rig", str(work / "face.file"), "L30", "--out", str(work / "l30.obj"), "--density", "800")
+        assert r.returncode == 0, r.stderr
+        from facerender.files.rig import load_rig
+
+        rig = load_rig(work / "face.file")
+        au = rig.action_unit("AU30")
+        assert au.zippers[0].affectors[0].muscles[0].points == ((9, 10), (9, 11))
+        assert au.zippers[1].affectors[0].muscles[0].points == ((9, 5), (9, 4))  # mirrored
+        assert [a.name for a in rig.action_units][:-1] == [a.name for a in st.rig.action_units]
+
+    def test_nothing_is_lost_on_a_bad_value(self, app):
+        app.handle({"t": "au_new", "number": 31, "symmetry": "MEDIAL"})
+        app.handle({"t": "au_set", "name": "zipmax", "value": "0.2"})
+        before = app.state.draft
+        for name, bad in (("zipmax", "2"), ("lmax", "0.5"), ("lmin", "-1"), ("test", "nan"), ("mobility", "")):
+            app.handle({"t": "au_set", "name": name, "value": bad})
+            assert notes(app)[-1]["level"] == "error"
+            assert app.state.draft == before
+        app.handle({"t": "au_save"})
+        assert "no control point" in notes(app)[-1]["text"]

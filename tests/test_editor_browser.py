@@ -270,3 +270,50 @@ def test_another_origin_and_no_token_are_refused(editor, page):
         srv.shutdown()
     assert any("Origin" in why for why in editor.server.refused)
     assert sorted(p.name for p in editor.work.iterdir()) == before
+
+
+def test_au_editor_builds_an_au_that_validate_and_pose_take(editor, page):
+    """An AU built with the mouse in the page (picks, a drag), saved, then checked and
+    posed from the command line."""
+    import subprocess
+    import sys
+
+    st = editor.state
+    page.get_by_role("tab", name="AU editor").click()
+    field(page, "au-number").fill("33")
+    field(page, "au-symmetry").select_option("ON")
+    page.locator('[data-tab="AU editor"]').get_by_role("button", name="new").click()
+    wait_for(lambda: st.draft is not None and st.draft.number == 33 and editor.aus.on, what="a new AU")
+    settle(page, editor)
+    for rc in ((9, 10), (10, 10)):
+        page.mouse.click(*screen_point(page, st.control_points()[rc]))
+        wait_for(lambda: rc in st.draft.muscles[0].points, what=f"point {rc} picked")
+    cam, _ = page_camera(page)
+    from facerender.camera import basis
+
+    _, right, up = basis(cam)
+    p = st.control_points()[9, 10]
+    mouse_drag(page, screen_point(page, p), screen_point(page, p + 0.1 * (up + right)), steps=6)
+    wait_for(lambda: st.history.undo_stack[-1][0] == "AU33 direction", what="the direction drag")
+    d = np.asarray(st.draft.muscles[0].direction)
+    assert d @ (up + right) / np.sqrt(2) > 0.95  # the way it was dragged
+    for name, value in (("mobility", "0.6"), ("test", "0.1")):
+        field(page, f"au-{name}").fill(value)
+        field(page, f"au-{name}").press("Enter")
+    wait_for(lambda: st.draft.test == 0.1 and st.draft.muscles[0].mobility == 0.6, what="mobility and test")
+    field(page, "au-mobility").fill("lots")
+    field(page, "au-mobility").press("Enter")
+    wait_for(lambda: "mobility" in page.locator('[data-err="au-mobility"]').inner_text(), what="the refusal")
+    assert st.draft.muscles[0].mobility == 0.6
+    field(page, "au-save-path").fill("face.file")
+    page.locator('[data-tab="AU editor"]').get_by_role("button", name="save .au").click()
+    wait_for(lambda: (editor.work / "face.file").is_file(), what="the saved AU")
+    run = lambda *a: subprocess.run([sys.executable, "-m", "facerender", *a], capture_output=True, text=True, timeout=300)
+    r = run("validate", str(editor.work / "face.file"))
+    assert r.returncode == 0, r.stdout + r.stderr
+    out = editor.work / "au33.obj"
+    r = run("pose", "--rig", str(editor.work / "face.file"), "33", "--out", str(out), "--density", "800")
+    assert r.returncode == 0 and out.stat().st_size > 0, r.stderr
+    page.locator('[data-field="au-mode"]').uncheck()
+    wait_for(lambda: not editor.aus.on, what="AU mode off")
+    page.get_by_role("tab", name="Zippers").click()

@@ -22,6 +22,7 @@ from .assets import page_files
 from .drawing import Drawing, Page
 from .protocol import Message
 from .server import PageServer
+from .tabs.aus import AuTab
 from .tabs.history import HistoryTab
 from .tabs.keys import KeysTab, Player
 from .tabs.molder import MolderTab
@@ -71,7 +72,9 @@ class EditorApp:
         self.molder = MolderTab(state, self.drawing, workdirs, page)
         self.render = RenderTab(state, self.view_tab, workdirs, page, self.lock, on_error=self.bug)
         self.history = HistoryTab(state, self.drawing, page)
-        self.tabs = (self.zippers, self.poses, self.keys, self.molder, self.view_tab, self.render, self.history)
+        self.aus = AuTab(state, self.drawing, workdirs, page)
+        self.tabs = (self.zippers, self.poses, self.keys, self.molder, self.view_tab, self.render, self.history,
+                     self.aus)
         self.routes = {}
         for tab in self.tabs:
             for name, fn in tab.routes().items():
@@ -80,7 +83,7 @@ class EditorApp:
                 self.routes[name] = fn
         #: Messages answered by the control points alone (a drag's moves): the rest of the
         #: state is sent when the drag ends, so a move costs the page one draw.
-        self.quiet = {"drag", "mdrag"}
+        self.quiet = {"drag", "mdrag", "au_ddrag"}
         if serve:
             self.server = PageServer(self.on_message, self.on_connect, self.on_disconnect, page_files(), host, port)
 

@@ -30,6 +30,8 @@ class Snapshot:
         The molder's rest points.
     keys : tuple of Key
     muted, solo : frozenset of AU names
+    draft : AuDraft or None
+        The AU being built (a frozen value).
     """
 
     lengths: dict
@@ -38,11 +40,12 @@ class Snapshot:
     keys: tuple
     muted: frozenset
     solo: frozenset
+    draft: object = None
 
     def same(self, other: "Snapshot") -> bool:
         return (self.lengths == other.lengths and self.symmetry == other.symmetry
                 and np.array_equal(self.rest, other.rest) and self.keys == other.keys
-                and self.muted == other.muted and self.solo == other.solo)
+                and self.muted == other.muted and self.solo == other.solo and self.draft == other.draft)
 
 
 class History:

@@ -2,7 +2,7 @@
 
 ``python -m facerender.editor.screenshots [OUTDIR]`` writes ``editor-1280x800.png``,
 ``editor-1024x640.png`` (the panel collapsed, as a small window opens it) and
-``editor-molder.png`` (x-ray) into ``docs/`` by default. Needs ``/usr/bin/chromium``.
+``editor-molder.png`` (x-ray) and ``editor-au.png`` (the AU editor) into ``docs/`` by default. Needs ``/usr/bin/chromium``.
 """
 
 from __future__ import annotations
@@ -22,6 +22,21 @@ def _pose(app) -> None:
         app.handle({"t": "key_insert", "frame": frame})
         app.handle({"t": "reset"})
     app.handle({"t": "key_select", "index": 0})
+
+
+def _draft(app) -> None:
+    """An AU being built: two muscles on the lip corners, pulling out and up, pulled halfway."""
+    from .audraft import AuDraft, MuscleDraft
+
+    app.handle({"t": "reset"})
+    d = AuDraft(30, zipmax=0.12, lmax=0.12)
+    d = d.with_muscle(MuscleDraft(((9, 10), (9, 11)), (0.6, -0.2, 0.75), 0.7))
+    d = d.with_muscle(MuscleDraft(((10, 10), (10, 11)), (0.8, 0.0, 0.3), 0.5))
+    with app.lock:
+        app.state.draft = d.with_("test", 0.08)
+        app.aus.on = True
+        app.drawing.pose_changed()
+        app.send_view()
 
 
 def take(outdir: Path) -> list[Path]:
@@ -45,8 +60,14 @@ def take(outdir: Path) -> list[Path]:
                     time.sleep(1.0)
                     written.append(outdir / "editor-molder.png")
                     page.screenshot(path=str(written[-1]))
+                    page.locator('[data-field="xray"]').uncheck()
                     page.locator('[data-field="molder"]').uncheck()
                     wait_for(lambda: not app.molder.on, what="zipper mode")
+                    _draft(app)
+                    page.get_by_role("tab", name="AU editor").click()
+                    time.sleep(1.5)
+                    written.append(outdir / "editor-au.png")
+                    page.screenshot(path=str(written[-1]))
     finally:
         app.stop()
     return written

@@ -9,6 +9,7 @@ is plain Python, tested without a browser.
 - :class:`~.keyframes.Keyframes` keys on a timeline; frames in closed form
 - :class:`~.poses.PoseLibrary`, :class:`~.poses.Mix` named poses; mute and solo
 - :class:`~.history.History` undo and redo for every edit
+- :class:`~.audraft.AuDraft` an Action Unit being built (the AU editor tab)
 
 :class:`EditorState` holds them with the face: the molded face (:meth:`face_now`) and the
 pose shown (:meth:`shown_pose`) give every part's shape (:meth:`shape`).
@@ -17,6 +18,7 @@ pose shown (:meth:`shown_pose`) give every part's shape (:meth:`shape`).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import hashlib
 
 import numpy as np
@@ -61,7 +63,10 @@ class EditorState:
         self.library = PoseLibrary(self.rig)
         self.mix = Mix()
         self.history = History()
+        #: The AU being built in the AU editor (None: none); its test zipper moves the face.
+        self.draft = None
         self._molded = (None, face)
+        self._drafted = (None, None, None)  # (draft, molded face, rig with the draft)
 
     # -- the face --------------------------------------------------------------------
     @property
@@ -84,8 +89,28 @@ class EditorState:
         """The pose the face shows: the zippers' lengths with muted (or not soloed) AUs at 0."""
         return self.mix.apply(self.zippers.lengths)
 
+    def draft_rig(self):
+        """The molded face's rig with the draft AU in it (replacing an AU of its name), or
+        None without a draft (or one not ready)."""
+        d = self.draft
+        if d is None or d.ready():
+            return None
+        face = self.face_now()
+        if self._drafted[0] is not d or self._drafted[1] is not face:
+            rig = face.rig
+            au = d.action_unit(rig.mask.shape, rig.mask.control_points)
+            units = tuple(a for a in rig.action_units if a.name != au.name) + (au,)
+            self._drafted = (d, face, dataclasses.replace(rig, action_units=units))
+        return self._drafted[2]
+
     def control_points(self, pose=None) -> np.ndarray:
-        """(R, C, 3) float64: the molded mask moved by ``pose`` (default the one shown)."""
+        """(R, C, 3) float64: the molded mask moved by ``pose`` (default the one shown,
+        with the draft AU's test zipper pulled)."""
+        rig = self.draft_rig()
+        if pose is None and rig is not None and self.draft.test > 0:
+            shown = {k: z for k, z in self.shown_pose().items() if k[0] != self.draft.name}
+            shown.update({k: self.draft.test for k in rig.action_unit(self.draft.name).keys()})
+            return rig.control_points(shown)
         return self.face_now().rig.control_points(self.shown_pose() if pose is None else pose)
 
     def shape(self, pose=None):
@@ -104,7 +129,7 @@ class EditorState:
     # -- undo ------------------------------------------------------------------------
     def snapshot(self) -> Snapshot:
         return Snapshot(dict(self.zippers.lengths), dict(self.zippers.symmetry_on), self.molder.rest.copy(),
-                        self.keyframes.keys, frozenset(self.mix.muted), frozenset(self.mix.solo))
+                        self.keyframes.keys, frozenset(self.mix.muted), frozenset(self.mix.solo), self.draft)
 
     def restore(self, snap: Snapshot) -> None:
         self.zippers.lengths = dict(snap.lengths)
@@ -113,6 +138,7 @@ class EditorState:
         self.molder.end_drag()
         self.keyframes.set_keys(snap.keys)
         self.mix.muted, self.mix.solo = set(snap.muted), set(snap.solo)
+        self.draft = snap.draft
 
     @contextlib.contextmanager
     def edit(self, what: str):

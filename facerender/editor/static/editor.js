@@ -92,7 +92,8 @@ ws.onmessage = (ev) => {
     panel.build(m); setCamera(m.home); setTimeout(layout, 0);
   } else if (m.t === "state") {
     state = m; view.selected = m.point_selected; view.setLengths(m.lengths, m.spread, hello.reach);
-    view.setMode(m.molder, panel.xray); panel.show(m); timeline.show(m); redraw();
+    view.setMode(m.molder || m.au_mode, panel.xray); view.setDraft(m.au_mode ? m.draft : null);
+    panel.show(m); timeline.show(m); redraw();
   } else if (m.t === "note") panel.note(m.text, m.level, m.field);
   else if (m.t === "camera") setCamera(m);
   else if (m.t === "part") { view.setPart(m, {}); redraw(); }
@@ -106,7 +107,7 @@ function sendDrag() {
   if (drag.inflight || !drag.pending) return;
   drag.seq += 1;
   drag.inflight = { seq: drag.seq, t: drag.lastPending, t0: drag.firstPending, sent: performance.now() };
-  send({ t: drag.mode === "mold" ? "mdrag" : "drag", px: drag.pending, seq: drag.seq });
+  send({ t: { mold: "mdrag", aim: "au_ddrag" }[drag.mode] || "drag", px: drag.pending, seq: drag.seq });
   drag.pending = null;
 }
 function flushDrag() {
@@ -120,7 +121,8 @@ canvas.addEventListener("pointerdown", (e) => {
   canvas.setPointerCapture(e.pointerId);
   const p = px(e);
   drag.press = p; drag.last = p; drag.moved = false; drag.releasing = null;
-  if (state?.molder) { drag.mode = "mold"; send({ t: "mpress", cam: cam(), px: p }); }
+  if (state?.au_mode) drag.mode = "au-maybe";
+  else if (state?.molder) { drag.mode = "mold"; send({ t: "mpress", cam: cam(), px: p }); }
   else if (view.nearestMarker(p, 16)) drag.mode = "maybe";
   else drag.mode = "orbit";
 });
@@ -138,7 +140,12 @@ canvas.addEventListener("pointermove", (e) => {
     drag.mode = "grab";
     send({ t: "press", cam: cam(), px: drag.press, move: [p[0] - drag.press[0], p[1] - drag.press[1]] });
   }
-  if (drag.mode === "grab" || drag.mode === "zipper" || drag.mode === "mold") {
+  if (drag.mode === "au-maybe") {
+    if (Math.hypot(p[0] - drag.press[0], p[1] - drag.press[1]) < 3) return;
+    drag.mode = "aim";
+    send({ t: "au_dpress", cam: cam(), px: drag.press });
+  }
+  if (drag.mode === "grab" || drag.mode === "zipper" || drag.mode === "mold" || drag.mode === "aim") {
     // Latency counts from when the page is told of the move (the handler); the browser's
     // own delay before that (input aligned to its frames) is kept apart in perf.dispatch.
     const now = performance.now();
@@ -155,6 +162,8 @@ function endPointer() {
   if (drag.mode === "orbit") send({ t: "view", cam: cam() });
   else if (drag.mode === "grab" || drag.mode === "zipper") { drag.releasing = "release"; flushDrag(); }
   else if (drag.mode === "mold") { drag.releasing = "mrelease"; flushDrag(); }
+  else if (drag.mode === "aim") { drag.releasing = "au_drelease"; flushDrag(); }
+  else if (drag.mode === "au-maybe") send({ t: "au_pick", cam: cam(), px: drag.press });
   drag.mode = null;
 }
 canvas.addEventListener("pointerup", endPointer);
@@ -183,4 +192,4 @@ function layout() { view.resize(); timeline.resize(); view.draw(); if (hello) se
 document.getElementById("collapse").onclick = () => { app.classList.toggle("collapsed"); layout(); };
 if (window.innerWidth < 1100) app.classList.add("collapsed");
 window.addEventListener("resize", layout);
-panel.onMode = () => { if (state) view.setMode(state.molder, panel.xray); redraw(); };
+panel.onMode = () => { if (state) view.setMode(state.molder || state.au_mode, panel.xray); redraw(); };

@@ -115,6 +115,31 @@ export class Panel {
         h("p", {}, "Press on a control point and drag: it moves in the plane parallel to the view, its depth held (thesis 4.3). Tied points move together."),
         this.molderText, h("h3", {}, "mask"), this.fileRow("mask (.spl)", "molded.spl", "mask_save", "mask_load"));
     });
+    this.tab("AU editor", (p) => {
+      const number = h("input", { class: "num", value: 30, "data-field": "au-number", title: "the FACS number" });
+      const sym = h("select", { "data-field": "au-symmetry" }, ...["OFF", "ON", "MEDIAL"].map((v) => h("option", { value: v }, v)));
+      const pick = h("select", { "data-field": "au-open" }, ...hello.aus.map((a) => h("option", { value: a.name }, a.name)));
+      this.auMode = h("input", { type: "checkbox", "data-field": "au-mode", onchange: (e) => this.send({ t: "au_mode", on: e.target.checked }) });
+      this.auInfo = h("div", { class: "au-info" });
+      this.auMuscles = h("div", {});
+      const fieldBox = (name, label) => h("label", {}, label + " ",
+        this.box(`au-${name}`, (v) => this.send({ t: "au_set", name, value: v, field: `au-${name}` })));
+      this.auPath = h("input", { value: "face.file", "data-field": "au-save-path" });
+      p.append(h("p", {}, "Build an Action Unit: pick the control points a muscle pulls (click them), drag from a point to set its ",
+          "direction, set its mobility and the affector's range, and pull the test zipper. The right side mirrors the left."),
+        h("div", { class: "row" }, "AU", number, sym, h("button", { onclick: () => this.send({ t: "au_new", number: Number(number.value),
+          symmetry: sym.value, field: "au-number" }) }, "new")), this.err("au-number"),
+        h("div", { class: "row" }, "or change", pick, h("button", { onclick: () => this.send({ t: "au_open", au: pick.value, field: "au-number" }) }, "open")),
+        h("div", { class: "row" }, h("label", {}, this.auMode, "AU editor mode (grid; clicks pick, drags aim)")),
+        this.auInfo, this.auMuscles,
+        h("div", { class: "row" }, h("button", { onclick: () => this.send({ t: "au_muscle", do: "add" }) }, "add muscle")),
+        h("div", { class: "row" }, fieldBox("mobility", "mobility")), this.err("au-mobility"),
+        h("div", { class: "row" }, fieldBox("zipmax", "zipmax"), fieldBox("lmin", "lmin"), fieldBox("lmax", "lmax")),
+        this.err("au-zipmax"), this.err("au-lmin"), this.err("au-lmax"),
+        h("div", { class: "row" }, fieldBox("test", "test zipper")), this.err("au-test"),
+        h("div", { class: "row" }, this.auPath, h("button", { onclick: () => this.send({ t: "au_save", path: this.auPath.value, field: "au-save-path" }) }, "save .au")),
+        this.err("au-save-path"));
+    });
     this.tab("View", (p) => {
       const rho = this.box("rho", () => this.sphere()), theta = this.box("theta", () => this.sphere()), phi = this.box("phi", () => this.sphere());
       p.append(h("p", {}, "The camera sits on a sphere about the face (thesis 4.3): drag on empty space to orbit, wheel to move in."),
@@ -183,9 +208,26 @@ export class Panel {
     this.molderText.textContent = s.point_selected ? `control point (${s.point_selected.join(", ")})` +
       (s.tied ? `, tied with ${s.tied}` : "") : "no control point picked";
     this.showPoses(s);
+    this.showDraft(s);
     this.keyList.replaceChildren(...s.keys.map((k, i) => h("div", { class: "pose-item" + (i === s.key_selected ? " on" : "") },
       h("span", {}, `${i === s.key_selected ? "\u25c6" : "\u25c7"} frame ${k.frame}: ${k.pose}`))));
     this.progress.hidden = !s.rendering;
+  }
+
+  showDraft(s) {
+    this.auMode.checked = s.au_mode;
+    const d = s.draft;
+    if (!d) { this.auInfo.textContent = "no AU started"; this.auMuscles.replaceChildren(); return; }
+    const cur = d.current != null ? d.muscles[d.current] : null;
+    for (const [k, v] of [["zipmax", d.zipmax], ["lmin", d.lmin], ["lmax", d.lmax], ["test", d.test], ["mobility", cur?.mobility ?? ""]]) {
+      const box = this.boxes[`au-${k}`];
+      if (box && !(document.activeElement === box && box.dataset.dirty)) box.value = v === "" ? "" : fmt(v);
+    }
+    this.auInfo.textContent = `${d.name} (${d.symmetry})` + (d.missing.length ? `: ${d.missing.join("; ")}` : ": ready");
+    this.auMuscles.replaceChildren(...d.muscles.map((m, i) => h("div", { class: "pose-item" + (i === d.current ? " on" : ""), "data-muscle": i },
+      h("span", {}, `${i === d.current ? "\u25c6" : "\u25c7"} muscle ${i + 1}: ${m.points.length} points, dir ${m.direction.map((x) => x.toFixed(2)).join(" ")}`),
+      h("button", { onclick: () => this.send({ t: "au_muscle", do: "select", index: i }) }, "select"),
+      h("button", { onclick: () => this.send({ t: "au_muscle", do: "delete", index: i }) }, "delete"))));
   }
 
   showPoses(s) {

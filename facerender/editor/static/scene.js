@@ -107,6 +107,7 @@ export class FaceView {
     this.cpTex.needsUpdate = true;
     this.updateStrips();
     this.updateGrid();
+    if (this.draft) this.setDraft(this.draft);
   }
 
   // -- other parts, generically --------------------------------------------------------
@@ -280,6 +281,26 @@ export class FaceView {
     this.points.instanceMatrix.needsUpdate = true;
     this.pick.visible = !!this.selected;
     if (this.selected) this.pick.position.set(...P(this.selected[0], this.selected[1]));
+  }
+
+  // The AU being built: its muscles' points (the current one's brighter) and directions.
+  setDraft(d) {
+    if (!this.draftGroup) { this.draftGroup = new THREE.Group(); this.scene.add(this.draftGroup); }
+    for (const ch of [...this.draftGroup.children]) { this.draftGroup.remove(ch); ch.geometry.dispose(); }
+    this.draft = d;
+    if (!d || !this.cp) return;
+    const C = this.grid[1], cp = this.cp, seg = [], ball = new THREE.SphereGeometry(0.02, 12, 8);
+    d.muscles.forEach((m, i) => {
+      const mat = new THREE.MeshBasicMaterial({ color: i === d.current ? 0xff8a1a : 0xffd27a, depthTest: false });
+      for (const [r, c] of m.points) {
+        const k = (r * C + c) * 3, p = [cp[k], cp[k + 1], cp[k + 2]];
+        const b = new THREE.Mesh(ball, mat); b.position.set(...p); b.renderOrder = 6; this.draftGroup.add(b);
+        seg.push(...p, ...p.map((x, j) => x + 0.1 * m.direction[j]));
+      }
+    });
+    const lines = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0xff8a1a, depthTest: false }));
+    lines.geometry.setAttribute("position", new THREE.Float32BufferAttribute(seg, 3)); lines.renderOrder = 6;
+    this.draftGroup.add(lines);
   }
 
   setMode(molder, xray) {

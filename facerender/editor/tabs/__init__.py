@@ -9,4 +9,5 @@ the page's messages named in its ``routes()``, and says what it shows in ``view(
 - :mod:`.view`     the camera on its sphere (rho, theta, phi)
 - :mod:`.render`   a Mitsuba still: estimate, progress, cancel
 - :mod:`.history`  undo and redo
+- :mod:`.aus`      the AU editor: build or change an Action Unit, save .au/.mus
 """
