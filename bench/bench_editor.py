@@ -9,8 +9,9 @@ A move that waits behind the one in flight is coalesced, and counts from the fir
 not yet served. The browser's own delay before the handler (it dispatches input aligned
 to its frames: the event's ``timeStamp`` to the handler) is reported beside it.
 
-Two runs: *moves*, one move every 40 ms (each move alone), and *drag*, moves as fast as
-the browser takes them. Target: p95 <= 16 ms at the default density.
+Three runs: *moves*, one move every 40 ms (each move alone); *60 Hz*, a drag reported at
+a mouse's 60 Hz; *flood*, moves as fast as Playwright can push them (each waits for the
+browser to take the one before). Target: p95 <= 16 ms at the default density.
 """
 
 from __future__ import annotations
@@ -56,7 +57,7 @@ def measure(density=None) -> dict:
 
             rest = on_screen("marker")
             far = rest + 0.85 * (on_screen("end") - rest)
-            for name, pause, end in (("moves", 0.04, far), ("drag", 0.0, rest)):
+            for name, pause, end in (("moves", 0.04, far), ("60 Hz", 1 / 60, rest), ("flood", 0.0, far)):
                 start = on_screen("marker")
                 page.evaluate("() => { const e = window.__editor; e.latencyFirst.length = 0; e.dispatch.length = 0;"
                               " e.latency.length = 0; e.trace.length = 0; }")
@@ -94,7 +95,7 @@ def main() -> None:
           "round trip and draw: medians of the moves answered")
     print(f"{'run':>6} {'moves':>6} {'drawn':>6} {'median ms':>16} {'p95 ms':>16} {'max ms':>8} "
           f"{'round trip':>10} {'draw':>6} {'browser input delay':>20}")
-    for name in ("moves", "drag"):
+    for name in ("moves", "60 Hz", "flood"):
         m = r[name]
         print(f"{name:>6} {m['moves']:>6} {m['n']:>6} {m['median']:>7.2f} ({m['latest_median']:>6.2f}) "
               f"{m['p95']:>7.2f} ({m['latest_p95']:>6.2f}) {m['max']:>8.2f} {m['rtt']:>10.2f} {m['draw']:>6.2f} "

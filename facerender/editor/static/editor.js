@@ -105,6 +105,7 @@ ws.onmessage = (ev) => {
 function px(e) { const r = canvas.getBoundingClientRect(); return [e.clientX - r.left, e.clientY - r.top]; }
 function sendDrag() {
   if (drag.inflight || !drag.pending) return;
+  view.setDragging(true);
   drag.seq += 1;
   drag.inflight = { seq: drag.seq, t: drag.lastPending, t0: drag.firstPending, sent: performance.now() };
   send({ t: { mold: "mdrag", aim: "au_ddrag" }[drag.mode] || "drag", px: drag.pending, seq: drag.seq });
@@ -159,6 +160,7 @@ canvas.addEventListener("pointermove", (e) => {
   }
 });
 function endPointer() {
+  if (view.renderer.getPixelRatio() !== 1) { view.setDragging(false); redraw(); }
   if (drag.mode === "orbit") send({ t: "view", cam: cam() });
   else if (drag.mode === "grab" || drag.mode === "zipper") { drag.releasing = "release"; flushDrag(); }
   else if (drag.mode === "mold") { drag.releasing = "mrelease"; flushDrag(); }

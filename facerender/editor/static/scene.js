@@ -315,9 +315,18 @@ export class FaceView {
     this.updateGrid();
   }
 
+  // While a drag runs the canvas is drawn at half resolution: a browser compositing in
+  // software spends its frame on the canvas' pixels (measured: 92 ms a frame at 920x722,
+  // 17 ms at a quarter of the pixels); the full resolution comes back on release.
+  setDragging(on) {
+    const ratio = on ? 0.5 : 1;
+    if (this.renderer.getPixelRatio() !== ratio) { this.renderer.setPixelRatio(ratio); this.sized = null; }
+  }
+
   resize() {
-    const w = this.canvas.clientWidth, h = this.canvas.clientHeight;
-    if (w && h && (this.canvas.width !== w || this.canvas.height !== h)) {
+    const w = this.canvas.clientWidth, h = this.canvas.clientHeight, key = `${w}x${h}x${this.renderer.getPixelRatio()}`;
+    if (w && h && this.sized !== key) {
+      this.sized = key;
       this.renderer.setSize(w, h, false); this.camera.aspect = w / h; this.camera.updateProjectionMatrix();
     }
   }
