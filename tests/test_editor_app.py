@@ -80,7 +80,7 @@ class TestZippers:
         start = project(camera, app.drawing.marker_positions()[key], (800, 600))
         aim = project(camera, st.rig.marker(key, 0.15), (800, 600))
         app.handle({"t": "press", "cam": c, "px": start.tolist(), "move": (aim - start).tolist()})
-        assert app.zippers.grab.key == key
+        assert app.zippers_tab.grab.key == key
         app.handle({"t": "drag", "px": aim.tolist(), "seq": 1})
         app.handle({"t": "release"})
         assert st.zippers.lengths[key] == pytest.approx(0.15, abs=0.01)
@@ -182,7 +182,7 @@ class TestMessages:
 def test_render_still_progress_cancel(app, tmp_path):
     app.handle({"t": "set", "key": "AU12L", "value": 0.2})
     app.handle({"t": "render", "w": 64, "h": 48, "spp": 4, "path": "smile.exr", "cam": cam(app, 64, 48)})
-    app.render.thread.join(timeout=180)
+    app.render_tab.thread.join(timeout=180)
     assert app.errors == []
     assert (tmp_path / "work" / "smile.exr").stat().st_size > 0
     sent = [json.loads(d) for s, d in app.sent if isinstance(d, str)]
@@ -191,7 +191,7 @@ def test_render_still_progress_cancel(app, tmp_path):
     # Cancel: the render stops after the pass under way and writes nothing.
     app.handle({"t": "render", "w": 64, "h": 48, "spp": 64, "path": "cancelled.exr"})
     app.handle({"t": "cancel"})
-    app.render.thread.join(timeout=180)
+    app.render_tab.thread.join(timeout=180)
     assert not (tmp_path / "work" / "cancelled.exr").exists()
     assert "cancelled" in notes(app)[-1]["text"]
 
@@ -351,3 +351,21 @@ class TestAuEditor:
             assert app.state.draft == before
         app.handle({"t": "au_save"})
         assert "no control point" in notes(app)[-1]["text"]
+
+
+def test_play_loops_and_stops(app):
+    """Loop playback comes back to frame 0 after the last key; stop ends it."""
+    from facerender.editor.browser import wait_for
+
+    app.handle({"t": "set", "key": "AU4L", "value": 0.1})
+    app.handle({"t": "key_insert", "frame": 3})
+    shown = []
+    show = app.keys_tab.show
+    app.keys_tab.show = lambda k: (shown.append(k), show(k))
+    app.handle({"t": "play", "fps": 120, "loop": True})
+    wait_for(lambda: shown.count(0) >= 2, 10, "a second round")
+    app.handle({"t": "stop"})
+    assert not app.player.playing
+    i = shown.index(3)
+    assert shown[i:i + 2] == [3, 0]  # after the last frame, frame 0 again
+    assert app.state.keyframes.pose(3)[("AU4", 0)] == 0.1

@@ -57,9 +57,9 @@ def settle(page, editor):
 
 def marker(page, editor, label):
     """The marker's drawn place on screen (with its spread offset)."""
-    key = editor.zippers.labels[label]
+    key = editor.zippers_tab.labels[label]
     cam, size = page_camera(page)
-    pts, _, off, keys = editor.zippers.screen(cam, size)
+    pts, _, off, keys = editor.zippers_tab.screen(cam, size)
     i = keys.index(key)
     box = page.evaluate("() => document.getElementById('canvas').getBoundingClientRect().toJSON()")
     return pts[i] + off[i] + [box["x"], box["y"]], pts[i] + [box["x"], box["y"]]
@@ -151,7 +151,7 @@ def test_a_key_moved_on_the_timeline_changes_the_saved_script(editor, page):
     wait_for(lambda: st.zippers.lengths[("AU12", 0)] == 0.15, what="the pose")
     page.locator("#tl-frame").fill("10")
     page.locator("#tl-frame").press("Enter")
-    wait_for(lambda: editor.keys.frame == 10, what="the playhead at 10")
+    wait_for(lambda: editor.keys_tab.frame == 10, what="the playhead at 10")
     page.get_by_role("button", name="\u25c6 key").click()
     wait_for(lambda: [k.frame for k in st.keyframes.keys] == [10], what="the key at frame 10")
     # Drag the diamond from frame 10 to about frame 18.
@@ -214,7 +214,7 @@ def test_molder_drag_at_constant_depth_and_xray(editor, page):
     page.get_by_role("tab", name="Molder").click()
     field(page, "molder").check()
     field(page, "xray").check()
-    wait_for(lambda: editor.molder.on, what="molder mode")
+    wait_for(lambda: editor.molder_tab.on, what="molder mode")
     settle(page, editor)
     assert page.evaluate("() => !window.__editor.view.zipperGroup.visible && window.__editor.view.molderGroup.visible")
     p0 = st.control_points()[7, 5].copy()
@@ -233,7 +233,7 @@ def test_molder_drag_at_constant_depth_and_xray(editor, page):
     wait_for(lambda: np.array_equal(st.molder.rest, st.rig.mask.control_points), what="undo of the mold")
     field(page, "xray").uncheck()
     field(page, "molder").uncheck()
-    wait_for(lambda: not editor.molder.on, what="zipper mode")
+    wait_for(lambda: not editor.molder_tab.on, what="zipper mode")
     page.get_by_role("tab", name="Zippers").click()
 
 
@@ -283,7 +283,7 @@ def test_au_editor_builds_an_au_that_validate_and_pose_take(editor, page):
     field(page, "au-number").fill("33")
     field(page, "au-symmetry").select_option("ON")
     page.locator('[data-tab="AU editor"]').get_by_role("button", name="new").click()
-    wait_for(lambda: st.draft is not None and st.draft.number == 33 and editor.aus.on, what="a new AU")
+    wait_for(lambda: st.draft is not None and st.draft.number == 33 and editor.aus_tab.on, what="a new AU")
     settle(page, editor)
     for rc in ((9, 10), (10, 10)):
         page.mouse.click(*screen_point(page, st.control_points()[rc]))
@@ -315,5 +315,5 @@ def test_au_editor_builds_an_au_that_validate_and_pose_take(editor, page):
     r = run("pose", "--rig", str(editor.work / "face.file"), "33", "--out", str(out), "--density", "800")
     assert r.returncode == 0 and out.stat().st_size > 0, r.stderr
     page.locator('[data-field="au-mode"]').uncheck()
-    wait_for(lambda: not editor.aus.on, what="AU mode off")
+    wait_for(lambda: not editor.aus_tab.on, what="AU mode off")
     page.get_by_role("tab", name="Zippers").click()

@@ -330,7 +330,7 @@ class TestTimeline:
         smile = {("AU12", 0): 0.15}
         k.insert(10, smile)
         k.insert(4, {("AU1", 0): 0.1})
-        assert [key.frame for key in k.keys] == [4, 10] and k.selected == 0
+        assert [key.frame for key in k.keys] == [4, 10] and k.key_selected == 0
         k.insert(4, {("AU1", 0): 0.12})  # a key at the same frame is replaced
         assert len(k.keys) == 2 and k.keys[0].pose[("AU1", 0)] == 0.12
         k.move(1, 20)

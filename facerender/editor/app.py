@@ -65,16 +65,16 @@ class EditorApp:
         self.drawing = Drawing(state, page)
         self.view_tab = ViewTab(home_camera(state.face.rest_bounds()), page)
         self.player = Player(self.lock)
-        self.zippers = ZippersTab(state, self.drawing, self.view_tab, page)
-        self.poses = PosesTab(state, self.drawing, workdirs, page)
-        self.keys = KeysTab(state, self.drawing, workdirs, self.player, page, on_error=self.bug,
+        self.zippers_tab = ZippersTab(state, self.drawing, self.view_tab, page)
+        self.poses_tab = PosesTab(state, self.drawing, workdirs, page)
+        self.keys_tab = KeysTab(state, self.drawing, workdirs, self.player, page, on_error=self.bug,
                             send_view=self.send_view)
-        self.molder = MolderTab(state, self.drawing, workdirs, page)
-        self.render = RenderTab(state, self.view_tab, workdirs, page, self.lock, on_error=self.bug)
-        self.history = HistoryTab(state, self.drawing, page)
-        self.aus = AuTab(state, self.drawing, workdirs, page)
-        self.tabs = (self.zippers, self.poses, self.keys, self.molder, self.view_tab, self.render, self.history,
-                     self.aus)
+        self.molder_tab = MolderTab(state, self.drawing, workdirs, page)
+        self.render_tab = RenderTab(state, self.view_tab, workdirs, page, self.lock, on_error=self.bug)
+        self.history_tab = HistoryTab(state, self.drawing, page)
+        self.aus_tab = AuTab(state, self.drawing, workdirs, page)
+        self.tabs = (self.zippers_tab, self.poses_tab, self.keys_tab, self.molder_tab, self.view_tab,
+                     self.render_tab, self.history_tab, self.aus_tab)
         self.routes = {}
         for tab in self.tabs:
             for name, fn in tab.routes().items():
@@ -98,8 +98,8 @@ class EditorApp:
 
     def stop(self) -> None:
         self.player.stop()
-        if self.render.rendering:
-            self.render.cancel_flag.set()
+        if self.render_tab.rendering:
+            self.render_tab.cancel_flag.set()
         if self.server is not None:
             self.server.stop()
 
@@ -186,7 +186,7 @@ class EditorApp:
 
     def on_disconnect(self, client) -> None:
         with self.lock:
-            self.zippers.grab = None
+            self.zippers_tab.grab = None
 
     def describe_json(self) -> str:
         return json.dumps(self.hello())

@@ -72,7 +72,7 @@ class Keyframes:
     def __init__(self, rig):
         self.rig = rig
         self.keys: tuple[Key, ...] = ()
-        self.selected: int | None = None
+        self.key_selected: int | None = None
         self._timeline = None  # (keys, Timeline) of the keys it was made for
 
     # -- what there is ---------------------------------------------------------------
@@ -132,12 +132,12 @@ class Keyframes:
 
     def insert(self, frame, pose) -> int:
         """Put ``pose`` at ``frame`` (>= 1): a new key, or the key there replaced.
-        Returns its index (also :attr:`selected`)."""
+        Returns its index (also :attr:`key_selected`)."""
         f = check_frame(frame, "keyframe frame", 1)
         key = Key(f, self._check_pose(pose))
         self._set([k for k in self.keys if k.frame != f] + [key])
-        self.selected = self.index_at(f)
-        return self.selected
+        self.key_selected = self.index_at(f)
+        return self.key_selected
 
     def append(self, frames, pose) -> int:
         """A key ``frames`` (>= 1) frames after the last one."""
@@ -159,18 +159,18 @@ class Keyframes:
         keys = list(self.keys)
         keys[i] = Key(f, keys[i].pose)
         self._set(keys)
-        self.selected = i
+        self.key_selected = i
 
     def delete(self, index) -> None:
         i = self._index(index)
         self._set(self.keys[:i] + self.keys[i + 1:])
-        self.selected = None
+        self.key_selected = None
 
     def set_keys(self, keys) -> None:
         """Replace every key (an undo step, a loaded script)."""
         self._set(tuple(keys))
-        if self.selected is not None and self.selected >= len(self.keys):
-            self.selected = None
+        if self.key_selected is not None and self.key_selected >= len(self.keys):
+            self.key_selected = None
 
     def load(self, script) -> list[str]:
         """Take a script's scene ends as the keys. Returns the jumps (moves that start
@@ -196,5 +196,5 @@ class Keyframes:
         for s, scene in enumerate(script.scenes):
             at += scene.num_frames
             keys.append(Key(at, timeline.scene_end(s)))
-        self.keys, self.selected = tuple(keys), None
+        self.keys, self.key_selected = tuple(keys), None
         return list(timeline.jumps)

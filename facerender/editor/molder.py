@@ -57,7 +57,7 @@ class Molder:
         self.rest = np.array(patch.control_points, dtype=np.float64, copy=True)
         self.groups = tie_groups(patch.ties, self.rest.shape[:2])
         self.grab: Grab | None = None
-        self.selected: tuple | None = None
+        self.picked: tuple | None = None
 
     def group(self, index) -> tuple:
         """Every control point tied to ``index`` (it included): they move together."""
@@ -75,7 +75,7 @@ class Molder:
         Returns
         -------
         (row, col)
-            Also kept as :attr:`selected`. Among equally near points (tied, coincident)
+            Also kept as :attr:`picked`. Among equally near points (tied, coincident)
             the first in row-major order.
         """
         pts = self.rest if shown is None else np.asarray(shown, dtype=np.float64)
@@ -83,15 +83,15 @@ class Molder:
         if not np.isfinite(dist).any():
             raise InputError("no control point in front of the camera")
         r, c = np.unravel_index(int(np.argmin(dist)), dist.shape)
-        self.selected = (int(r), int(c))
-        return self.selected
+        self.picked = (int(r), int(c))
+        return self.picked
 
     def begin_drag(self, index, view_forward, shown=None) -> None:
         """Grab ``index``; its depth along ``view_forward`` is held while dragging."""
         index = tuple(int(i) for i in index)
         pts = self.rest if shown is None else np.asarray(shown, dtype=np.float64)
         self.grab = Grab(index, pts[index].copy(), self.rest.copy(), np.asarray(view_forward, dtype=np.float64))
-        self.selected = index
+        self.picked = index
 
     def drag(self, ray_origin, ray_direction) -> np.ndarray:
         """Move the grabbed point (and its tied points) to the cursor ray at constant

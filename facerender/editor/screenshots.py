@@ -34,7 +34,7 @@ def _draft(app) -> None:
     d = d.with_muscle(MuscleDraft(((10, 10), (10, 11)), (0.8, 0.0, 0.3), 0.5))
     with app.lock:
         app.state.draft = d.with_("test", 0.08)
-        app.aus.on = True
+        app.aus_tab.on = True
         app.drawing.pose_changed()
         app.send_view()
 
@@ -56,13 +56,13 @@ def take(outdir: Path) -> list[Path]:
                     page.get_by_role("tab", name="Molder").click()
                     page.locator('[data-field="molder"]').check()
                     page.locator('[data-field="xray"]').check()
-                    wait_for(lambda: app.molder.on, what="molder mode")
+                    wait_for(lambda: app.molder_tab.on, what="molder mode")
                     time.sleep(1.0)
                     written.append(outdir / "editor-molder.png")
                     page.screenshot(path=str(written[-1]))
                     page.locator('[data-field="xray"]').uncheck()
                     page.locator('[data-field="molder"]').uncheck()
-                    wait_for(lambda: not app.molder.on, what="zipper mode")
+                    wait_for(lambda: not app.molder_tab.on, what="zipper mode")
                     _draft(app)
                     page.get_by_role("tab", name="AU editor").click()
                     time.sleep(1.5)

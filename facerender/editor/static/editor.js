@@ -91,7 +91,7 @@ ws.onmessage = (ev) => {
     hello = m; view.setAUs(m.aus, document.getElementById("labels"));
     panel.build(m); setCamera(m.home); setTimeout(layout, 0);
   } else if (m.t === "state") {
-    state = m; view.selected = m.point_selected; view.setLengths(m.lengths, m.spread, hello.reach);
+    state = m; view.pickedPoint = m.point_selected; view.setLengths(m.lengths, m.spread, hello.reach);
     view.setMode(m.molder || m.au_mode, panel.xray); view.setDraft(m.au_mode ? m.draft : null);
     panel.show(m); timeline.show(m); redraw();
   } else if (m.t === "note") panel.note(m.text, m.level, m.field);

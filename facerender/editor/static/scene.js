@@ -57,7 +57,7 @@ export class FaceView {
     this.parts = new Map();
     this.cp = null; this.grid = [0, 0];
     this.strips = null; this.markers = new Map(); this.lengths = {}; this.spread = {};
-    this.aus = []; this.labels = new Map(); this.molder = false; this.xray = false; this.selected = null;
+    this.aus = []; this.labels = new Map(); this.molder = false; this.xray = false; this.pickedPoint = null;
     this.zipperGroup = new THREE.Group(); this.scene.add(this.zipperGroup);
     this.molderGroup = new THREE.Group(); this.molderGroup.visible = false; this.scene.add(this.molderGroup);
   }
@@ -279,8 +279,8 @@ export class FaceView {
     const mtx = new THREE.Matrix4();
     for (let r = 0; r < R; r++) for (let c = 0; c < C; c++) { mtx.makeTranslation(...P(r, c)); this.points.setMatrixAt(r * C + c, mtx); }
     this.points.instanceMatrix.needsUpdate = true;
-    this.pick.visible = !!this.selected;
-    if (this.selected) this.pick.position.set(...P(this.selected[0], this.selected[1]));
+    this.pick.visible = !!this.pickedPoint;
+    if (this.pickedPoint) this.pick.position.set(...P(this.pickedPoint[0], this.pickedPoint[1]));
   }
 
   // The AU being built: its muscles' points (the current one's brighter) and directions.

@@ -86,45 +86,46 @@ class KeysTab:
                 "script_load": self.load}
 
     @property
-    def keys(self):
+    def keyframes(self):
+        """The state's :class:`~facerender.editor.keyframes.Keyframes` (its ``keys`` are the keys)."""
         return self.state.keyframes
 
     def show(self, k: int) -> None:
         """Put the face at frame ``k``'s pose (the zippers follow)."""
         self.frame = k
-        self.state.zippers.set_pose(self.keys.pose(k))
+        self.state.zippers.set_pose(self.keyframes.pose(k))
         self.drawing.pose_changed()
 
     def insert(self, msg, client) -> None:
         """The current pose as a key at ``frame`` (the playhead; a key there is replaced)."""
         frame = check_frame(msg.raw("frame"), "keyframe frame", 1)
         with self.state.edit(f"key at {frame}"):
-            self.keys.insert(frame, self.state.zippers.pose())
+            self.keyframes.insert(frame, self.state.zippers.pose())
         self.frame = frame
 
     def append(self, msg, client) -> None:
         with self.state.edit("append key"):
-            i = self.keys.append(msg.raw("frames"), self.state.zippers.pose())
-        self.frame = self.keys.keys[i].frame
+            i = self.keyframes.append(msg.raw("frames"), self.state.zippers.pose())
+        self.frame = self.keyframes.keys[i].frame
 
     def move(self, msg, client) -> None:
-        i = msg.int("index", 0, max(len(self.keys.keys) - 1, 0))
+        i = msg.int("index", 0, max(len(self.keyframes.keys) - 1, 0))
         with self.state.edit(f"move key {i + 1}"):
-            self.keys.move(i, msg.raw("frame"))
-        self.show(self.keys.keys[i].frame)
+            self.keyframes.move(i, msg.raw("frame"))
+        self.show(self.keyframes.keys[i].frame)
 
     def delete(self, msg, client) -> None:
-        i = msg.int("index", 0, max(len(self.keys.keys) - 1, 0))
+        i = msg.int("index", 0, max(len(self.keyframes.keys) - 1, 0))
         with self.state.edit(f"delete key {i + 1}"):
-            self.keys.delete(i)
+            self.keyframes.delete(i)
 
     def select(self, msg, client) -> None:
         """Select key ``index`` and show its pose."""
-        if not self.keys.keys:
+        if not self.keyframes.keys:
             raise InputError("no keyframes yet")
-        i = msg.int("index", 0, len(self.keys.keys) - 1)
-        self.keys.selected = i
-        self.show(self.keys.keys[i].frame)
+        i = msg.int("index", 0, len(self.keyframes.keys) - 1)
+        self.keyframes.key_selected = i
+        self.show(self.keyframes.keys[i].frame)
 
     def scrub(self, msg, client) -> None:
         self.show(check_frame(msg.raw("k"), "frame"))
@@ -132,9 +133,9 @@ class KeysTab:
     def play(self, msg, client) -> None:
         fps = msg.number("fps", 1, MAX_FPS)
         self.loop = msg.bool("loop")
-        if not self.keys.keys:
+        if not self.keyframes.keys:
             raise InputError("no keyframes to play; add one first")
-        n = self.keys.n_frames
+        n = self.keyframes.n_frames
         first = self.frame if 0 <= self.frame < n - 1 else 0
         self.player.start(n, fps, self.loop, self.play_frame, first, self.on_error)
 
@@ -142,7 +143,7 @@ class KeysTab:
         """A frame while playing; the panel and the playhead are told 10 times a second."""
         self.show(k)
         now = time.perf_counter()
-        if self.send_view is not None and (now - self._viewed > 0.1 or k == self.keys.n_frames - 1):
+        if self.send_view is not None and (now - self._viewed > 0.1 or k == self.keyframes.n_frames - 1):
             self._viewed = now
             self.send_view()
 
@@ -153,7 +154,7 @@ class KeysTab:
         from ...files.scr import write_script
 
         path = self.workdirs.resolve(msg.text("path"), suffix=".scr")
-        write_script(path, self.keys.script(source=path))
+        write_script(path, self.keyframes.script(source=path))
         self.page.notify(f"saved {path}", "ok")
         return path
 
@@ -167,7 +168,7 @@ class KeysTab:
         script = read_script(path, rig=self.state.rig)
         self.player.stop()
         with self.state.edit("load script"):
-            jumps = self.keys.load(script)
+            jumps = self.keyframes.load(script)
         self.show(0)
         self.page.notify(f"loaded {path}: {len(script.scenes)} keys, {script.num_frames} frames", "ok")
         if jumps:
@@ -180,6 +181,6 @@ class KeysTab:
         def text(pose):
             return ", ".join(f"{rig.zipper(k).label} {z:.3f}" for k, z in pose.items() if z > 0) or "neutral"
 
-        return {"keys": [{"frame": k.frame, "pose": text(k.pose)} for k in self.keys.keys],
-                "key_selected": self.keys.selected, "n_frames": self.keys.n_frames, "frame": self.frame,
+        return {"keys": [{"frame": k.frame, "pose": text(k.pose)} for k in self.keyframes.keys],
+                "key_selected": self.keyframes.key_selected, "n_frames": self.keyframes.n_frames, "frame": self.frame,
                 "playing": self.player.playing, "loop": self.loop}

@@ -80,6 +80,6 @@ class MolderTab:
 
     def view(self) -> dict:
         m = self.state.molder
-        sel = m.selected
+        sel = m.picked
         return {"molder": self.on, "point_selected": None if sel is None else list(sel),
                 "tied": 0 if sel is None else len(m.group(sel)) - 1}
