@@ -47,7 +47,7 @@ def take(outdir: Path) -> list[Path]:
     written = []
     try:
         _pose(app)
-        for size in ((1280, 800), (1024, 640)):
+        for size in ((1024, 640), (1280, 800)):
             with open_page(app.url, size) as page:
                 time.sleep(1.0)
                 written.append(outdir / f"editor-{size[0]}x{size[1]}.png")
