@@ -53,6 +53,46 @@ def say(seconds: float) -> str:
     return f"{s // 3600} h {s % 3600 // 60} min"
 
 
+class PassClock:
+    """Times a render's passes: the time left after each, and the rate without the setup
+    (the first pass carries the scene's loading and compilation)."""
+
+    def __init__(self, t0: float):
+        self.t0 = t0
+        self.first = None  # (time, passes done) at the first report
+        self.total = 1
+
+    def passed(self, now: float, done: int, total: int) -> float:
+        """Seconds left after ``done`` of ``total`` passes."""
+        self.total = total
+        if self.first is None:
+            self.first = (now, done)
+        t_first, d_first = self.first
+        each = (now - self.t0) / done if done == d_first else (now - t_first) / (done - d_first)
+        return each * (total - done)
+
+    def samples_and_seconds(self, samples: int, now: float) -> tuple[int, float]:
+        """The samples and seconds of the passes after the first ((0, 0) with one pass)."""
+        if self.first is None or self.total <= 1:
+            return 0, 0.0
+        t_first, d_first = self.first
+        return samples * (self.total - d_first) // self.total, now - t_first
+
+
+def png_base64(rgba) -> str:
+    """The sRGB 8-bit preview of a scene-linear image as base64 PNG (shown in the page)."""
+    import base64
+    import io
+
+    from PIL import Image
+
+    from ...color import to_srgb8
+
+    buf = io.BytesIO()
+    Image.fromarray(to_srgb8(rgba)[..., :3]).save(buf, format="PNG")
+    return base64.b64encode(buf.getvalue()).decode()
+
+
 class RenderTab:
     """Parameters: ``state`` (EditorState), ``view`` (ViewTab: the page's camera),
     ``workdirs``, ``page``, ``lock`` (the editor's), ``on_error`` (callable(exc))."""
@@ -111,49 +151,31 @@ class RenderTab:
         self.cancel_flag.set()
 
     def _work(self, face, pose, path, camera, size) -> None:
-        from ...color import to_srgb8
         from ...render import setup
         from ...render.settings import RenderSettings
         from ...render.still import shoot_in_passes, write_still
 
         w, h, spp = size
-        t0 = time.perf_counter()
+        clock = PassClock(time.perf_counter())
         try:
             setup(quiet=True)  # the first still sets Mitsuba up (the editor starts without it)
-            settings = RenderSettings(width=w, height=h, spp=spp)
-            started = [None]
 
             def progress(done, total):
-                now = time.perf_counter()
-                if started[0] is None:
-                    started[0] = (now, done)
-                t_first, d_first = started[0]
-                each = (now - t0) / done if done == d_first else (now - t_first) / (done - d_first)
-                self.progress = (done, total, each * (total - done))
-                self.page.json({"t": "progress", "done": done, "total": total, "left": say(each * (total - done))})
+                left = clock.passed(time.perf_counter(), done, total)
+                self.progress = (done, total, left)
+                self.page.json({"t": "progress", "done": done, "total": total, "left": say(left)})
 
-            still = shoot_in_passes(face, pose, settings, camera, progress, self.cancel_flag.is_set)
+            still = shoot_in_passes(face, pose, RenderSettings(width=w, height=h, spp=spp), camera, progress,
+                                    self.cancel_flag.is_set)
             if still is None:
                 self.page.notify("render cancelled", "warn")
                 self.page.json({"t": "progress", "done": 0, "total": 0, "left": ""})
                 return
             write_still(path, still)
-            if started[0] is not None and self.progress[1] > 1:  # the passes after the first: no setup in them
-                t_first, d_first = started[0]
-                n = self.progress[1]
-                self.estimate.learn(w * h * spp * (n - d_first) // n, time.perf_counter() - t_first)
-            else:
-                self.estimate.learn(0, 0)
+            self.estimate.learn(*clock.samples_and_seconds(w * h * spp, time.perf_counter()))
             self.last = path
-            import base64
-            import io
-
-            from PIL import Image
-
-            buf = io.BytesIO()
-            Image.fromarray(to_srgb8(still.rgba)[..., :3]).save(buf, format="PNG")
-            self.page.json({"t": "still", "png": base64.b64encode(buf.getvalue()).decode(), "path": str(path)})
-            self.page.notify(f"rendered {path} in {say(time.perf_counter() - t0)}", "ok")
+            self.page.json({"t": "still", "png": png_base64(still.rgba), "path": str(path)})
+            self.page.notify(f"rendered {path} in {say(time.perf_counter() - clock.t0)}", "ok")
         except Exception as exc:
             if self.on_error is not None:
                 self.on_error(exc)
