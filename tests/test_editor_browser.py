@@ -152,6 +152,7 @@ def test_a_key_moved_on_the_timeline_changes_the_saved_script(editor, page):
     page.locator("#tl-frame").fill("10")
     page.locator("#tl-frame").press("Enter")
     wait_for(lambda: editor.keys_tab.frame == 10, what="the playhead at 10")
+    page.wait_for_function("window.__editor.state().frame === 10", timeout=15000)  # the page knows it too
     page.get_by_role("button", name="\u25c6 key").click()
     wait_for(lambda: [k.frame for k in st.keyframes.keys] == [10], what="the key at frame 10")
     # Drag the diamond from frame 10 to about frame 18.
@@ -159,6 +160,7 @@ def test_a_key_moved_on_the_timeline_changes_the_saved_script(editor, page):
     span = 24  # the timeline shows at least 24 frames
     x = lambda f: tl["x"] + 12 + f / span * (tl["width"] - 24)
     y = tl["y"] + 27
+    page.wait_for_function("window.__editor.state().keys.length === 1", timeout=15000)
     mouse_drag(page, (x(10), y), (x(18), y), steps=8)
     wait_for(lambda: st.keyframes.keys[0].frame != 10, what="the key to move")
     moved = st.keyframes.keys[0].frame
