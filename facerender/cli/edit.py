@@ -43,6 +43,7 @@ def build(rig_path=None, workdirs=None, host="127.0.0.1", port=8080, density=Non
 
 def run(args) -> int:
     import logging
+    import signal
 
     if not 0 <= args.port <= 65535:
         raise InputError(f"--port: expected 0-65535, got {args.port}")
@@ -51,6 +52,9 @@ def run(args) -> int:
     print(f"facerender edit: serving {app.url} (files in {app.workdirs}); Ctrl-C to stop", file=sys.stderr)
     if not args.no_browser:
         webbrowser.open(app.url)
+    # Ctrl-C always stops it, also when started from a shell that ignores SIGINT for
+    # background jobs (the child inherits the ignore).
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         threading.Event().wait()  # Ctrl-C raises KeyboardInterrupt here, whatever the server does
     finally:
