@@ -138,7 +138,7 @@ def test_hover_names_the_au(editor, page):
     page.mouse.move(*marker(page, editor, "AU12L")[0])
     tip = page.locator("#tip")
     wait_for(lambda: tip.is_visible(), what="the hover tip")
-    assert "lip corner puller" in tip.inner_text()
+    assert "Lip Corner Puller" in tip.inner_text()
     assert "symmetry" in page.locator('[data-au="AU12"]').inner_text()
 
 

@@ -30,7 +30,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..limits import MAX_MOBILITY
-from ..muscles.model import MAX_MUSCLE_POINTS, ActionUnit, Affector, Muscle, Symmetry, Zipper
+from ..muscles.model import MAX_MUSCLE_POINTS, ActionUnit, Muscle, Symmetry
 
 __all__ = ["MuscleDraft", "AuDraft", "MAX_DRAFT_MUSCLES", "ZIPPER_OFFSET"]
 
@@ -147,43 +147,39 @@ class AuDraft:
         return missing
 
     def action_unit(self, grid, rest) -> ActionUnit:
-        """The ActionUnit (InputError if :meth:`ready` says something is missing).
+        """The ActionUnit (InputError if :meth:`ready` says something is missing), made by
+        :func:`facerender.muscles.authoring.draft_au` (the right side mirrored).
 
         Parameters
         ----------
         grid : (R, C)
         rest : (R, C, 3) float
-            The rest control points (where the zippers go).
+            The rest control points (where the zipper goes).
         """
+        from ..muscles.authoring import draft_au
+
         missing = self.ready()
         if missing:
             raise InputError(f"{self.name}: " + "; ".join(missing))
-        R, C = grid
         rest = np.asarray(rest, dtype=np.float64)
-        sides = [(self.muscles, "L" if self.symmetry != Symmetry.MEDIAL else "")]
-        if self.symmetry != Symmetry.MEDIAL:
-            mirrored = tuple(MuscleDraft(tuple((r, C - 1 - c) for r, c in m.points),
-                                         (-m.direction[0], m.direction[1], m.direction[2]), m.mobility)
-                             for m in self.muscles)
-            sides.append((mirrored, "R"))
-        zippers = []
-        for muscles, suffix in sides:
-            label = f"{self.name}{suffix}"
-            pts = np.array([rest[r, c] for m in muscles for r, c in m.points])
-            pull = sum(m.mobility * np.asarray(m.direction) for m in muscles)
-            pull = pull / (np.linalg.norm(pull) or 1.0)
-            point = pts.mean(axis=0) + np.array([0.0, -ZIPPER_OFFSET, 0.0])
-            origin = point + max(self.zipmax, 0.05) * pull
-            files = tuple(f"{label}_{i}.mus" for i in range(len(muscles)))
-            aff = Affector(self.lmin, self.lmax,
-                           tuple(Muscle(m.direction, m.mobility, m.points) for m in muscles), files)
-            zippers.append(Zipper(tuple(origin), tuple(point), label, (0.0, 0.0), (aff,)))
-        return ActionUnit(self.name, DRAFT_COLOR, self.zipmax, self.symmetry, tuple(zippers))
+        pts = np.array([rest[r, c] for m in self.muscles for r, c in m.points])
+        pull = sum(m.mobility * np.asarray(m.direction) for m in self.muscles)
+        pull = pull / (np.linalg.norm(pull) or 1.0)
+        point = pts.mean(axis=0) + np.array([0.0, -ZIPPER_OFFSET, 0.0])
+        origin = point + max(self.zipmax, 0.05) * pull
+        muscles = [Muscle(m.direction, m.mobility, m.points) for m in self.muscles]
+        try:
+            return draft_au(self.name, [(self.lmin, self.lmax, muscles)], zipmax=self.zipmax, origin=tuple(origin),
+                            point=tuple(point), color=DRAFT_COLOR, symmetry=self.symmetry, cols=int(grid[1]))
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
 
     @classmethod
     def from_action_unit(cls, au: ActionUnit) -> "AuDraft":
         """A draft of an existing AU: its first side's affectors' muscles, the widest range."""
         z = au.zippers[0]
+        if any(not isinstance(m, Muscle) for a in z.affectors for m in a.muscles):
+            raise InputError(f"{au.name} turns on a hinge: the AU editor builds muscle AUs (edit its .hinge file)")
         muscles = tuple(MuscleDraft(m.points, m.direction, m.mobility) for a in z.affectors for m in a.muscles)
         lmin = min(a.lmin for a in z.affectors)
         lmax = max(a.lmax for a in z.affectors)

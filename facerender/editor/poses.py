@@ -142,15 +142,15 @@ class PoseLibrary:
 
 
 def presets(rig) -> dict:
-    """The emotion prototypes (``facerender.stimuli.emotions``) this rig can make,
-    as FACS notation: {name: expression}."""
+    """The emotion prototypes (:mod:`facerender.muscles.emotions`) this rig can make:
+    {name: FACS notation}. Apply one with ``face.pose(name)``."""
+    from ..muscles.emotions import PROTOTYPES
     from ..muscles.facs import parse_facs
-    from ..stimuli.emotions import PROTOTYPES
 
     out = {}
     for name, expr in PROTOTYPES.items():
         try:
-            parse_facs(expr, rig)
+            parse_facs(name, rig)
         except InputError:
             continue
         out[name] = expr

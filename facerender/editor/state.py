@@ -18,7 +18,6 @@ pose shown (:meth:`shown_pose`) give every part's shape (:meth:`shape`).
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import hashlib
 
 import numpy as np
@@ -95,12 +94,12 @@ class EditorState:
         d = self.draft
         if d is None or d.ready():
             return None
+        from ..muscles.authoring import with_action_unit
+
         face = self.face_now()
         if self._drafted[0] is not d or self._drafted[1] is not face:
             rig = face.rig
-            au = d.action_unit(rig.mask.shape, rig.mask.control_points)
-            units = tuple(a for a in rig.action_units if a.name != au.name) + (au,)
-            self._drafted = (d, face, dataclasses.replace(rig, action_units=units))
+            self._drafted = (d, face, with_action_unit(rig, d.action_unit(rig.mask.shape, rig.mask.control_points)))
         return self._drafted[2]
 
     def control_points(self, pose=None) -> np.ndarray:

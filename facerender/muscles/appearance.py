@@ -1,25 +1,17 @@
-"""FACS names and the appearance change of each Action Unit, one line each.
+"""The appearance change of each Action Unit, one line each (the editor's hover text).
 
-From the thesis' chapter 3 (after the FACS manual, Ekman & Friesen 1978), for the
-editor's hover text and tables. Keyed by FACS number.
+From the thesis' chapter 3 (after the FACS manual, Ekman & Friesen 1978), keyed by FACS
+number; the names are :data:`facerender.muscles.catalog.FACS_NAMES`.
 
->>> NAMES[12], APPEARANCE[12][:26]
-('lip corner puller', 'pulls the lip corners up a')
+>>> describe(12)[:45]
+'AU12 Lip Corner Puller: pulls the lip corners'
 """
 
 from __future__ import annotations
 
-__all__ = ["NAMES", "APPEARANCE", "describe"]
+from .catalog import FACS_NAMES
 
-NAMES = {
-    1: "inner brow raiser", 2: "outer brow raiser", 4: "brow lowerer", 5: "upper lid raiser",
-    6: "cheek raiser", 7: "lid tightener", 9: "nose wrinkler", 10: "upper lip raiser",
-    11: "nasolabial furrow deepener", 12: "lip corner puller", 13: "sharp lip puller", 14: "dimpler",
-    15: "lip corner depressor", 16: "lower lip depressor", 17: "chin raiser", 18: "lip pucker",
-    20: "lip stretcher", 22: "lip funneler", 23: "lip tightener", 24: "lip pressor", 25: "lips part",
-    26: "jaw drop", 27: "mouth stretch", 28: "lip suck", 38: "nostril dilator", 39: "nostril compressor",
-    41: "lid droop", 42: "slit", 43: "eyes closed", 44: "squint", 45: "blink", 46: "wink",
-}
+__all__ = ["APPEARANCE", "describe"]
 
 APPEARANCE = {
     1: "raises the inner part of the brows; horizontal wrinkles in the centre of the forehead",
@@ -55,7 +47,7 @@ APPEARANCE = {
 
 
 def describe(number: int | None) -> str:
-    """``"AU12 lip corner puller: pulls the lip corners up and back ..."`` (or "" if unknown)."""
-    if number not in NAMES:
+    """``"AU12 Lip Corner Puller: pulls the lip corners up and back ..."`` ("" if unknown)."""
+    if number not in FACS_NAMES:
         return ""
-    return f"AU{number} {NAMES[number]}: {APPEARANCE.get(number, '')}"
+    return f"AU{number} {FACS_NAMES[number]}: {APPEARANCE.get(number, '')}".rstrip(": ")

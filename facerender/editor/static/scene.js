@@ -248,13 +248,19 @@ export class FaceView {
     return best;
   }
 
+  // Labels at the strips' far ends; one that would cover a label already placed is left
+  // out (hovering its marker still names it).
   drawLabels() {
     if (!this.stripPos) return;
+    const placed = [];
     for (const [lb, d] of this.labels) {
       const P = this.stripPos[lb];
       if (!P || !this.zipperGroup.visible) { d.style.display = "none"; continue; }
       const [x, y, z] = this.toScreen(new THREE.Vector3(...P[P.length - 1]));
-      d.style.display = z < 1 ? "" : "none"; d.style.left = `${x}px`; d.style.top = `${y}px`;
+      const w = 7 * lb.length + 8, box = [x - w / 2, y - 20, x + w / 2, y];
+      const free = z < 1 && !placed.some((b) => box[0] < b[2] && b[0] < box[2] && box[1] < b[3] && b[1] < box[3]);
+      d.style.display = free ? "" : "none";
+      if (free) { placed.push(box); d.style.left = `${x}px`; d.style.top = `${y}px`; }
     }
   }
 

@@ -124,26 +124,27 @@ class AuTab:
             self.state.commit(f"{self.draft.name} direction", before)
 
     def save(self, msg, client):
-        """Write the AU and a name file with it into the first work folder."""
-        from ...files.au import write_au
+        """Write the AU into a rig in the first work folder
+        (:func:`facerender.files.rig.save_au`): ``auN/auN.au`` and its muscle files, listed
+        in a name file there (a copy of the rig's, made on the first save)."""
         from ...files.names import NameFile, read_names, write_names
+        from ...files.rig import save_au
+        from ...muscles.authoring import check_action_unit
         from ...paths import default_rig
 
         d = self.draft
-        au = d.action_unit(self.state.rig.mask.shape, self.state.rig.mask.control_points)
-        folder = self.workdirs.folders[0]
-        au_path = folder / f"au{d.number}" / f"au{d.number}.au"
-        au_path.parent.mkdir(exist_ok=True)
-        write_au(au_path, au)
-        source = Path(self.state.rig.source) if self.state.rig.source else default_rig()
-        names = read_names(source)
+        rig = self.state.rig
+        au = d.action_unit(rig.mask.shape, rig.mask.control_points)
         name_file = self.workdirs.resolve(msg.text("path", 200) if msg.has("path") else "face.file", suffix=".file")
-        here = name_file.parent
-        refs = [os.path.relpath(p, here) for p, a in zip(names.au_paths(), self.state.rig.action_units)
-                if a.name != au.name]
-        write_names(name_file, NameFile(os.path.relpath(names.patch_path(), here),
-                                        tuple(refs + [os.path.relpath(au_path, here)])))
-        self.page.notify(f"saved {au_path} and {name_file}: try `facerender pose --rig {name_file} {d.number}`", "ok")
+        if not name_file.exists():
+            names = read_names(Path(rig.source) if rig.source else default_rig())
+            here = name_file.parent
+            write_names(name_file, NameFile(os.path.relpath(names.patch_path(), here),
+                                            tuple(os.path.relpath(p, here) for p in names.au_paths())))
+        au_path = save_au(au, name_file)
+        for problem in check_action_unit(au, rig):
+            self.page.notify(problem, "warn")
+        self.page.notify(f"saved {au_path} in {name_file}: `facerender pose --rig {name_file} {d.number}`", "ok")
         return au_path, name_file
 
     def view(self) -> dict:

@@ -45,7 +45,7 @@ class PosesTab:
         name = msg.text("name", 40)
         if name not in self.presets:
             raise InputError(f"no preset {name!r}; this rig makes {', '.join(self.presets) or 'none yet'}")
-        self._show(name, self.state.face.pose(self.presets[name]))
+        self._show(name, self.state.face.pose(name))
 
     def library_save(self, msg, client):
         from ...atomic import write_text
