@@ -136,15 +136,47 @@ class Drawing:
                          client=client, slot=slot)
 
     def pose_changed(self, seq=None, client=None) -> None:
-        """The control points for the pose shown (and parts that move besides the skin)."""
+        """The control points for the pose shown; before them, the parts besides the skin
+        that move with the pose (so the page draws them all in one frame)."""
         self.version += 1
         st = self.state
         cp = st.control_points()
+        for part, shape in self._moving_parts(st.face_now(), cp):
+            self._send_part(part, shape, client, slot=f"part:{part.name}")
         lengths = {st.rig.zipper(k).label: z for k, z in st.zippers.lengths.items()}
         self.page.binary({"t": "cp", "seq": seq, "version": self.version, "lengths": lengths},
                          {"cp": cp.astype(np.float32)}, client=client, slot="cp")
-        moving = [p for p in st.face_now().parts if p.moves and p.name != "skin"]
-        if moving:
-            shape = st.shape()
-            for part in moving:
-                self._send_part(part, shape[part.name], client, slot=f"part:{part.name}")
+
+    def _moving_parts(self, face, cp):
+        """(part, shape) of every part besides the skin that moves with the pose, for the
+        control points ``cp``. The page evaluates the skin itself, so it is shaped here
+        only if a part asks for it (a part resting on the skin reads ``frame.shapes``)."""
+        from ..face.parts import Frame
+
+        moving = [p for p in face.parts if p.moves and p.name != "skin"]
+        if not moving:
+            return []
+        pose = self.state.shown_pose()
+        skin = face.part("skin")
+        joints = face.rig.joints(pose) if hasattr(face.rig, "joints") else {}
+        frame = Frame(dict(pose), cp, _LazySkin(lambda: skin.shape(frame)), joints)
+        out = []
+        for part in face.parts:
+            if part.name != "skin" and part.moves:
+                frame.shapes[part.name] = part.shape(frame)
+                out.append((part, frame.shapes[part.name]))
+        return out
+
+
+class _LazySkin(dict):
+    """A frame's shapes whose ``"skin"`` is made only when a part reads it."""
+
+    def __init__(self, make):
+        super().__init__()
+        self._make = make
+
+    def __missing__(self, name):
+        if name != "skin":
+            raise KeyError(name)
+        self[name] = value = self._make()
+        return value

@@ -82,7 +82,7 @@ ws.onmessage = (ev) => {
         drag.inflight = null; flushDrag();
       }
     } else if (head.t === "skin") { view.setSkin(head, a); redraw(); }
-    else if (head.t === "part") { view.setPart(head, a); redraw(); }
+    else if (head.t === "part") { view.setPart(head, a); if (!drag.mode) redraw(); }  // a drag's cp draws it
     else if (head.t === "strips") { view.setStrips(head, a); redraw(); }
     return;
   }

@@ -113,6 +113,11 @@ export class FaceView {
   // -- other parts, generically --------------------------------------------------------
   setPart(head, a) {
     const old = this.parts.get(head.name);
+    if (old && head.kind === "mesh" && old.geometry.attributes.position?.count === a.positions.length / 3) {
+      old.geometry.attributes.position.array.set(a.positions); old.geometry.attributes.position.needsUpdate = true;
+      old.geometry.attributes.normal.array.set(a.normals); old.geometry.attributes.normal.needsUpdate = true;
+      return;  // a moving part: new positions, the same topology
+    }
     if (old) { this.scene.remove(old); old.geometry.dispose(); }
     let mesh;
     if (head.kind === "sphere") {
