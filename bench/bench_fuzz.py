@@ -7,9 +7,11 @@ exits 1 (bugs), accepted-but-wrong outputs (exit 0 with NaN, infinite or out-of-
 geometry or pixels), validate-said-ok-then-refused, and the first few failures. The
 suite's ``tests/test_fuzz.py`` runs the same fuzzer with a few hundred cases.
 
-``python -m bench bench_fuzz [CASES [PROCESS_CASES [SEED]]]`` (default 3000, 120, 1616).
+``python -m bench bench_fuzz``; ``FUZZ_CASES``, ``FUZZ_PROCESS_CASES``, ``FUZZ_SEED`` (default
+3000, 120, 1616) set the sizes.
 """
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -42,8 +44,8 @@ def _report(title, cases, seconds):
 def main():
     from facerender.render import setup
 
-    args = [int(a) for a in sys.argv[2:]] if len(sys.argv) > 2 and sys.argv[1] == "bench_fuzz" else []
-    n, n_proc, seed = (args + [3000, 120, 1616][len(args):])[:3]
+    n, n_proc, seed = (int(os.environ.get(k, d)) for k, d in
+                       (("FUZZ_CASES", 3000), ("FUZZ_PROCESS_CASES", 120), ("FUZZ_SEED", 1616)))
     setup(quiet=True)
     t = time.perf_counter()
     cases = fuzzing.fuzz(n, seed=seed, timeout=30.0)

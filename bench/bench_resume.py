@@ -7,9 +7,10 @@ found wrong: every frame must have its EXR (the same bits as the uninterrupted r
 and its PNG, the MP4 every frame, the contact sheet a tile a frame, and no temporary
 file or lock may be left.
 
-``python -m bench bench_resume [KILLS [SEED]]`` (default 12, 16).
+``python -m bench bench_resume``; ``KILLS`` and ``KILL_SEED`` (default 12, 16) set the series.
 """
 
+import os
 import random
 import sys
 import tempfile
@@ -22,8 +23,7 @@ import kill_series as ks  # noqa: E402
 
 
 def main():
-    args = [int(a) for a in sys.argv[2:]] if len(sys.argv) > 2 and sys.argv[1] == "bench_resume" else []
-    kills, seed = (args + [12, 16][len(args):])[:2]
+    kills, seed = int(os.environ.get("KILLS", 12)), int(os.environ.get("KILL_SEED", 16))
     base = Path(tempfile.mkdtemp(prefix="bench_resume"))
     script = base / "k.scr"
     script.write_text(ks.SCRIPT)

@@ -2,8 +2,8 @@
 read it, and judge what they did (issue 16).
 
 Every input format is a seed: the bundled data (``data/``: .spl, .au, .mus, .file, .scr,
-timelines), the scene files (``scenes/``) and ``tests/data/fuzz/`` (a stimulus design,
-OpenFace and py-feat AU tracks). A case copies ``data/`` (and the seed) into a fresh
+timelines), the scene files (``scenes/``), ``tests/data/fuzz/`` (a stimulus design,
+OpenFace and py-feat AU tracks) and the regression manifest (``tests/regress.toml``). A case copies ``data/`` (and the seed) into a fresh
 folder, applies one mutation (:data:`MUTATIONS`: extreme numbers, bad tokens, deleted,
 doubled or swapped tokens and lines, truncation, bytes that are not UTF-8, a FIFO or a
 device in the file's place), then runs ``validate`` on it and the command that uses it
@@ -142,6 +142,7 @@ def seeds(scenes: bool = True) -> list[Seed]:
         out.append(Seed(f"tracks/{name}", (("validate", "{F}", "--rig", "{D}/rig/face.file", *fps), _track(*fps)),
                         EXTRA / name))
     out.append(Seed("designs/design.toml", (("validate", "{F}", "--rig", "{D}/rig/face.file"),), EXTRA / "design.toml"))
+    out.append(Seed("manifests/regress.toml", (("validate", "{F}"),), ROOT / "tests" / "regress.toml"))
     if scenes:
         for p in sorted((ROOT / "scenes").glob("*.toml")):
             out.append(Seed(f"scenes/{p.name}", (
@@ -149,6 +150,14 @@ def seeds(scenes: bool = True) -> list[Seed]:
                 ("pose", "12", "--scene", "{F}", "--res", "8x8", "--spp", "1", "--density", "400",
                  "--out", "{O}/still.exr")), p))
     return out
+
+
+def fmt(seed: Seed) -> str:
+    """The format of a seed's file: its suffix, a TOML file by what it is."""
+    ext = seed.rel.rsplit(".", 1)[-1]
+    if ext != "toml":
+        return ext
+    return {"scenes": "scene", "designs": "design", "manifests": "manifest"}.get(seed.rel.split("/")[0], "timeline")
 
 
 @dataclass
@@ -303,16 +312,22 @@ def run_case(seed: Seed, rng: random.Random, work: Path, timeout: float = 20.0, 
 
 def fuzz(n: int, seed: int = 16, work: Path | None = None, scenes: bool = True, runner=run_cli,
          timeout: float = 20.0, progress=None, only: str | None = None) -> list[Case]:
-    """``n`` cases, round-robin over the seeds (those whose file matches the regular
-    expression ``only``), from a fixed random seed."""
+    """``n`` cases, from a fixed random seed: round-robin over the formats
+    (:func:`fmt`), and within a format over its files (those matching the regular
+    expression ``only``)."""
     import tempfile
 
     rng = random.Random(seed)
     pool = [s for s in seeds(scenes) if only is None or re.search(only, s.rel)]
+    groups: dict = {}  # one turn a format, then the next file of that format
+    for s in pool:
+        groups.setdefault(fmt(s), []).append(s)
+    order = sorted(groups)
     base = Path(work or tempfile.mkdtemp(prefix="fuzz"))
     cases = []
     for i in range(n):
-        s = pool[i % len(pool)]
+        group = groups[order[i % len(order)]]
+        s = group[(i // len(order)) % len(group)]
         cases.append(run_case(s, rng, base / "case", timeout, runner))
         if progress:
             progress(i, cases[-1])

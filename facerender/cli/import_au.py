@@ -11,6 +11,8 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
+from ..files.tokens import existing_file
+from ..limits import MAX_CSV_BYTES
 
 HELP = "an OpenFace 2.x or py-feat AU CSV as a .scr script (resampled, low-confidence frames dropped)"
 
@@ -33,8 +35,7 @@ def script_from_args(path: Path, rig, args, quiet: bool = False):
     printed."""
     from ..files.scr import read_script
 
-    if not path.is_file():
-        raise InputError("script not found", path)
+    existing_file(path, "script", MAX_CSV_BYTES)
     if path.suffix.lower() == ".toml":
         from ..files.timeline import read_timeline
         from ..timing import compile_timeline
@@ -69,8 +70,8 @@ def run(args) -> int:
     from ..atomic import output_file
 
     output_file(args.out)
-    if args.rig is not None and not args.rig.is_file():
-        raise InputError("rig name file not found", args.rig)
+    if args.rig is not None:
+        existing_file(args.rig, "rig name file")
     script = script_from_args(args.csv, load_rig(args.rig), args)
     write_script(args.out, script)
     print(f"wrote {args.out} ({script.num_frames} frames with frame 0)")

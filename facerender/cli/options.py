@@ -53,7 +53,8 @@ def load_face(rig_path=None, density: int | None = None):
     """The :class:`facerender.face.Face` of ``--rig`` (default the bundled rig)."""
     from ..face import Face
     from ..files.rig import load_rig
+    from ..files.tokens import existing_file
 
-    if rig_path is not None and not rig_path.is_file():
-        raise InputError("rig name file not found", rig_path)
+    if rig_path is not None:
+        existing_file(rig_path, "rig name file")
     return Face(load_rig(rig_path), density)

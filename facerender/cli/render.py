@@ -5,8 +5,6 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..errors import InputError
-
 HELP = "render a .scr script (or a .toml FACS timeline) to EXR frames (or OBJ/PLY meshes) with previews"
 
 
@@ -76,14 +74,15 @@ def settings_from_args(args):
 
 def run(args) -> int:
     from ..atomic import output_folder
+    from ..files.tokens import existing_file
+    from ..limits import MAX_CSV_BYTES
     from ..jobs.render import render_frames
     from ..motion import Timeline
     from .cluster_options import cluster_from_args
     from .import_au import script_from_args
     from .options import load_face, parse_frames
 
-    if not args.script.is_file():
-        raise InputError("script not found", args.script)
+    existing_file(args.script, "script", MAX_CSV_BYTES)
     settings = settings_from_args(args)
     output_folder(args.out)  # a file, a read-only folder: said now, before any work
     scheduler, workers = cluster_from_args(args)

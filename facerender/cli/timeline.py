@@ -18,6 +18,7 @@ def add_arguments(p):
 
 def run(args) -> int:
     from ..files.rig import load_rig
+    from ..files.tokens import existing_file
     from ..files.scr import write_script
     from ..files.timeline import read_timeline
     from ..timing import compile_timeline
@@ -27,8 +28,8 @@ def run(args) -> int:
     from ..atomic import output_file
 
     output_file(args.out)
-    if args.rig is not None and not args.rig.is_file():
-        raise InputError("rig name file not found", args.rig)
+    if args.rig is not None:
+        existing_file(args.rig, "rig name file")
     script = compile_timeline(read_timeline(args.timeline), load_rig(args.rig))
     args.out.parent.mkdir(parents=True, exist_ok=True)
     write_script(args.out, script)

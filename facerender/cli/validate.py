@@ -5,7 +5,8 @@ command accepts it: a .spl is read with its trimming curves checked (the skin's
 :func:`~facerender.skin.trim.check_trims`), a .file loads the whole rig, and a .scr, a
 timeline or an AU track is checked against the rig it would play on (``--rig``, default
 the bundled one). A .toml is a scene (it has ``[camera]``), a FACS timeline (``fps``,
-``[[event]]``) or a stimulus design (``[factors]``, checked against its rig).
+``[[event]]``), a stimulus design (``[factors]``, checked against its rig) or a
+regression manifest (``[[case]]``).
 """
 
 from __future__ import annotations
@@ -43,14 +44,18 @@ def _read_toml(path: Path, rig_path: Path | None):
         design = read_design(path)
         check_design(design, load_rig(design.rig or rig_path))
         return design
+    if "case" in data:
+        from ..lookdev.manifest import read_manifest
+
+        return read_manifest(path)
     if "fps" in data or "event" in data:
         from ..files.rig import load_rig
         from ..files.timeline import read_timeline
         from ..timing import compile_timeline
 
         return compile_timeline(read_timeline(path), load_rig(rig_path))
-    raise InputError("expected a scene ([camera]), a FACS timeline (fps, [[event]]) or a stimulus design "
-                     "([factors])", path, 1)
+    raise InputError("expected a scene ([camera]), a FACS timeline (fps, [[event]]), a stimulus design "
+                     "([factors]) or a regression manifest ([[case]])", path, 1)
 
 
 def read_any(path: Path, rig_path: Path | None = None, source_fps: float | None = None):

@@ -137,7 +137,7 @@ def _check_reach(tok: Tokens, where: str, affectors, lines) -> None:
     reach: dict = {}
     for a, aff in enumerate(affectors):
         pull: dict = {}
-        for mus in aff.muscles:
+        for mus in getattr(aff, "muscles", ()):  # other affector kinds bound their own reach
             for rc in mus.points:
                 pull[rc] = pull.get(rc, 0.0) + mus.mobility * mus.unit
         for rc, v in pull.items():

@@ -26,7 +26,7 @@ from pathlib import Path, PurePosixPath
 from ..errors import SHOWN_CHARS, InputError, shorten
 from ..limits import MAX_COORDINATE, MAX_COUNT, MAX_INPUT_BYTES, MIN_DIRECTION
 
-__all__ = ["Tokens", "is_number", "is_integer", "resolve_reference", "format_float", "read_input", "split_lines", "check_reference", "MAX_NAME_CHARS", "given", "number_text",
+__all__ = ["Tokens", "is_number", "is_integer", "resolve_reference", "format_float", "read_input", "regular_file", "existing_file", "split_lines", "check_reference", "MAX_NAME_CHARS", "given", "number_text",
            "span_text"]
 
 # What a number looks like in our files: ASCII digits only (Python's float() and int()
@@ -55,20 +55,7 @@ def read_input(path: str | Path, what: str = "file", limit: int = MAX_INPUT_BYTE
         ``"<what> not found"``, ``"... is a FIFO, not a regular file"``, ``"... is N
         bytes; the limit is M"``, ``"not UTF-8 text: byte 0xff at column 3"`` (at its line).
     """
-    path = Path(path)
-    try:
-        st = os.stat(path)
-    except FileNotFoundError:
-        raise InputError(f"{what} not found: {path}", path) from None
-    except OSError as exc:
-        raise InputError(f"cannot read {what}: {exc.strerror or exc}", path) from None
-    if not stat.S_ISREG(st.st_mode):
-        kind = ("a folder" if stat.S_ISDIR(st.st_mode) else "a FIFO" if stat.S_ISFIFO(st.st_mode)
-                else "a device" if stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode)
-                else "a socket" if stat.S_ISSOCK(st.st_mode) else "not a file")
-        raise InputError(f"expected the {what} to be a regular file; this is {kind}", path)
-    if st.st_size > limit:
-        raise InputError(f"the {what} is {st.st_size} bytes; the limit is {limit} bytes", path)
+    path = regular_file(path, what, limit)
     try:
         with open(path, "rb") as f:
             data = f.read(limit + 1)
@@ -84,6 +71,35 @@ def read_input(path: str | Path, what: str = "file", limit: int = MAX_INPUT_BYTE
         bad = data[exc.start:exc.start + 1].hex()
         raise InputError(f"not {exc.encoding.upper().replace('-SIG', '')} text: byte 0x{bad} at column "
                          f"{exc.start - line_start + 1}", path, line) from None
+
+
+def regular_file(path: str | Path, what: str = "file", limit: int = MAX_INPUT_BYTES) -> Path:
+    """``path``, checked to be a regular file of at most ``limit`` bytes (see
+    :func:`read_input`, which reads it); for readers that open files themselves (images)."""
+    path = Path(path)
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise InputError(f"{what} not found: {shorten(str(path), 200)}", path) from None
+    except OSError as exc:
+        raise InputError(f"cannot read {what}: {exc.strerror or exc}", path) from None
+    if not stat.S_ISREG(st.st_mode):
+        kind = ("a folder" if stat.S_ISDIR(st.st_mode) else "a FIFO" if stat.S_ISFIFO(st.st_mode)
+                else "a device" if stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode)
+                else "a socket" if stat.S_ISSOCK(st.st_mode) else "not a file")
+        raise InputError(f"expected the {what} to be a regular file; this is {kind}", path)
+    if st.st_size > limit:
+        raise InputError(f"the {what} is {st.st_size} bytes; the limit is {limit} bytes", path)
+    return path
+
+
+def existing_file(path: str | Path, what: str, limit: int = MAX_INPUT_BYTES) -> Path:
+    """A file named on the command line: ``"<what> not found"`` when there is none, else
+    :func:`regular_file`'s checks (a FIFO or a device in its place is refused)."""
+    path = Path(path)
+    if not os.path.lexists(path):
+        raise InputError(f"{what} not found", path)
+    return regular_file(path, what, limit)
 
 
 def split_lines(text: str) -> list[str]:

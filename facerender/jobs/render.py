@@ -75,11 +75,12 @@ def render_script(script, out, face, *, settings=None, frames=None, fmt: str = "
         Render on a local Dask cluster of this many worker processes.
     """
     from ..files.scr import read_script
+    from ..files.tokens import existing_file
+    from ..limits import MAX_CSV_BYTES
     from ..motion import Timeline
 
     script = Path(script)
-    if not script.is_file():
-        raise InputError("script not found", script)
+    existing_file(script, "script", MAX_CSV_BYTES)
     timeline = Timeline(read_script(script, face.rig), face.rig)
     return render_frames(face, timeline, out, settings=settings, frames=frames, fmt=fmt, resume=resume,
                          previews=previews, progress=progress, on_frame=on_frame, script=str(script),

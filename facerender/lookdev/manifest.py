@@ -162,18 +162,13 @@ def read_manifest(path: str | Path, goldens: str | Path | None = None) -> Manife
     InputError
         The file is missing, is not TOML, or a case is malformed (with the case's line).
     """
+    from ..files.tomlfile import TomlFile
+
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("no such manifest; expected a TOML file of [[case]] tables (see docs/lookdev.md)", path) from None
-    except OSError as exc:
-        raise InputError(f"cannot read the manifest: {exc.strerror}", path) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        m = re.search(r"line (\d+)", str(exc))
-        raise InputError(f"not valid TOML: {exc}", path, int(m.group(1)) if m else None) from None
+    if not path.exists():
+        raise InputError("no such manifest; expected a TOML file of [[case]] tables (see docs/lookdev.md)", path)
+    f = TomlFile(path, "manifest")
+    text, data = f.text, f.data
     base = path.resolve().parent
     unknown = set(data) - {"defaults", "case", "goldens"}
     _check(not unknown, path, None, f"unknown top-level key(s) {sorted(unknown)}; expected [defaults], goldens and [[case]] tables")

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, shorten
 
 __all__ = ["Box", "read_photo", "face_mask", "face_box", "parse_eyes"]
 
@@ -29,6 +29,8 @@ BACKGROUND_THRESHOLD = 0.08
 BORDER_SHARE = 0.02
 # Alpha above which a rendered pixel is face.
 ALPHA_THRESHOLD = 0.5
+#: The largest photograph read (a 100-megapixel TIFF is 300 MB).
+MAX_PHOTO_BYTES = 512 * 2**20
 
 
 @dataclass(frozen=True)
@@ -72,7 +74,14 @@ def read_photo(path: str | Path) -> np.ndarray:
     """
     from PIL import Image, UnidentifiedImageError
 
+    from PIL import Image as _Image
+
+    from ..files.tokens import regular_file
+
     path = Path(path)
+    if not path.exists():
+        raise InputError("no such photograph", path)
+    regular_file(path, "photograph", MAX_PHOTO_BYTES)
     try:
         with Image.open(path) as im:
             im.load()
@@ -80,8 +89,10 @@ def read_photo(path: str | Path) -> np.ndarray:
             arr = np.asarray(im.convert(mode), dtype=np.float32) / 255.0
     except FileNotFoundError:
         raise InputError("no such photograph", path) from None
-    except (UnidentifiedImageError, OSError) as exc:
-        raise InputError(f"not an image Pillow can read (PNG, JPEG, TIFF, ...): {exc}", path) from None
+    except (UnidentifiedImageError, OSError, ValueError) as exc:
+        raise InputError(f"not an image Pillow can read (PNG, JPEG, TIFF, ...): {shorten(str(exc), 200)}", path) from None
+    except _Image.DecompressionBombError as exc:
+        raise InputError(f"too large an image: {exc}", path) from None
     return arr
 
 
