@@ -31,8 +31,7 @@ def _report(title, cases, seconds):
           f"validate ok then refused {v.get('validate-lied', 0)}, bad messages {v.get('bad-message', 0)}")
     by_format: dict = {}
     for c in cases:
-        ext = c.seed.rel.rsplit(".", 1)[-1]
-        by_format[ext] = by_format.get(ext, 0) + 1
+        by_format[fuzzing.fmt(c.seed)] = by_format.get(fuzzing.fmt(c.seed), 0) + 1
     print(f"  cases by format: {dict(sorted(by_format.items()))}")
     bad = [(c, o) for c in cases for o in c.outcomes if o.bad]
     for c, o in bad[:10]:

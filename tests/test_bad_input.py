@@ -220,6 +220,18 @@ def test_validate_fifo_or_device_returns_at_once(tmp_path, kind):
                                                            f"to be a regular file; this is {what}")
 
 
+@pytest.mark.parametrize("argv", [
+    ["render", "{p}", "--format", "obj", "--out", "{o}"],
+    ["pose", "neutral", "--rig", "{p}", "--out", "{o}/a.obj"],
+    ["compare", "--photo", "{p}", "--expr", "1", "--out", "{o}/s.png"],
+], ids=["script", "rig", "photo"])
+def test_fifo_on_the_command_line(tmp_path, capsys, argv):
+    fifo = tmp_path / "x.scr"
+    os.mkfifo(fifo)
+    rc, said = run(capsys, *[a.replace("{p}", str(fifo)).replace("{o}", str(tmp_path / "o")) for a in argv])
+    assert rc == 2 and "to be a regular file; this is a FIFO" in said
+
+
 class TestMessages:
     def test_huge_token_is_one_short_line(self, data, capsys):
         mus = data / "rig" / "au12" / "AU12L_2.mus"

@@ -113,3 +113,17 @@ def test_lines_are_editor_lines(tmp_path):
     tok.int("a"), tok.int("b"), tok.int("c")
     assert tok.peek() == ("x", 3)
     assert tk.split_lines("a\r\nb\n") == ["a", "b"]
+
+
+def test_command_line_files(tmp_path):
+    from facerender.files.tokens import existing_file, regular_file
+
+    with pytest.raises(InputError) as caught:
+        existing_file(tmp_path / "no.scr", "script")
+    assert str(caught.value) == f"{tmp_path / 'no.scr'}: script not found"
+    fifo = tmp_path / "p.png"
+    os.mkfifo(fifo)
+    with pytest.raises(InputError, match="photograph to be a regular file; this is a FIFO"):
+        regular_file(fifo, "photograph")
+    with pytest.raises(InputError, match="script to be a regular file; this is a FIFO"):
+        existing_file(fifo, "script")

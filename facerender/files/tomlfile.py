@@ -86,7 +86,8 @@ class TomlFile:
     def check_keys(self, table: dict, allowed, where: str, line: int | None) -> None:
         bad = sorted(set(table) - set(allowed))
         if bad:
-            raise self.error(f"{where}: unknown key(s) {bad}; expected some of {sorted(allowed)}", line)
+            shown = ", ".join(shorten(k) for k in bad[:5]) + (f" (and {len(bad) - 5} more)" if len(bad) > 5 else "")
+            raise self.error(f"{where}: unknown key(s) [{shown}]; expected some of {sorted(allowed)}", line)
 
     # -- values, checked where they are read ------------------------------------
     def number(self, table: dict, key: str, line: int | None, lo: float = -math.inf, hi: float = math.inf,
