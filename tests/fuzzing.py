@@ -167,7 +167,7 @@ class Outcome:
     argv: list
     rc: int | None  # None: it ran past the time limit
     stderr: str
-    verdict: str = "ok"  # ok, traceback, hang, exit1, bad-message, warning, nonfinite, validate-lied
+    verdict: str = "ok"  # ok, traceback, hang, exit1, bad-message, no-line, warning, nonfinite, validate-lied
 
     @property
     def bad(self) -> bool:
@@ -243,7 +243,13 @@ def _finite_output(out: Path) -> str | None:
     return None
 
 
-def judge(argv, rc, text, out: Path) -> str:
+# Messages about a whole file, which name no line: it is missing, not a regular file, too big.
+_WHOLE_FILE = re.compile(r"not found|to be a regular file|bytes; the limit|cannot read")
+
+
+def judge(argv, rc, text, out: Path, target: Path | None = None) -> str:
+    """The verdict on one command: ``ok``, or what went wrong (a message about the
+    mutated file ``target`` must name its line, unless it is about the whole file)."""
     if rc is None:
         return "hang"
     if "Traceback" in text:
@@ -258,6 +264,9 @@ def judge(argv, rc, text, out: Path) -> str:
         if len(said) != 1 or len(said[0]) > 600:
             return "bad-message"
         del last
+        if target is not None and f" {target}:" in said[0] and not _WHOLE_FILE.search(said[0]) \
+                and not re.search(rf" {re.escape(str(target))}:\d+: ", said[0]):
+            return "no-line"
     if rc == 0:
         bad = _finite_output(out)
         if bad:
@@ -300,7 +309,7 @@ def run_case(seed: Seed, rng: random.Random, work: Path, timeout: float = 20.0, 
         out.mkdir(exist_ok=True)
         argv = [a.replace("{F}", str(target)).replace("{D}", str(data)).replace("{O}", str(out)) for a in template]
         rc, text = runner(argv, timeout)
-        verdict = judge(argv, rc, text, out)
+        verdict = judge(argv, rc, text, out, target)
         if verdict == "ok" and argv[0] == "validate":
             validated = rc
         elif verdict == "ok" and validated == 0 and rc == 2:

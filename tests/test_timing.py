@@ -176,7 +176,7 @@ class TestBadInput:
         ("fps = 24\n[[event]]\nau = 12\nstart = 0\nonset = 0.2\nend = 2\n", 2, "not both"),
         ("fps = 24\n[[event]]\nau = 12\nstart = 1\napex_start = 0.5\napex_end = 2\nend = 3\n", 2,
          "start < apex_start"),
-        ("fps = 24\n[[event]]\nau = 12\nstart = 0\nspeed = 3\n", 2, "unknown key"),
+        ("fps = 24\n[[event]]\nau = 12\nstart = 0\nspeed = 3\n", 5, "unknown key"),
         ("fps = 24\n[[event]\n", 2, "not valid TOML"),
     ])
     def test_one_line_with_the_place(self, tmp_path, body, line, what):

@@ -37,11 +37,14 @@ class NameFile:
         The .au files as written.
     folder : Path
         The folder the references resolve against (the name file's); not compared.
+    lines : tuple of int
+        The line each AU file is named on (for messages); not compared.
     """
 
     patch: str
     action_units: tuple
     folder: Path = field(default=Path("."), compare=False)
+    lines: tuple = field(default=(), compare=False)  # the line of each AU file's name
 
     def patch_path(self) -> Path:
         return resolve_reference(self.folder, self.patch)
@@ -66,12 +69,13 @@ def read_names(path: str | Path) -> NameFile:
         raise tok.error(f"expected the spline patch file name (.spl), got {shorten(patch)}", line)
     check_reference(resolve_reference(path.parent, patch), "spline patch file", patch, path, line)
     num = tok.int("the number of AU files", 1, MAX_AUS)
-    refs = []
+    refs, lines = [], []
     for i in range(num):
+        lines.append(tok.line())
         refs.append(tok.reference(path.parent, "AU file", num, i)[0])
     if not tok.at_end():
         raise tok.error(f"expected {num} AU files, found more: {shorten(tok.peek()[0])}")
-    return NameFile(patch, tuple(refs), path.parent)
+    return NameFile(patch, tuple(refs), path.parent, tuple(lines))
 
 
 def format_names(names: NameFile) -> str:

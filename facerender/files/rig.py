@@ -38,8 +38,9 @@ def load_rig(namefile: str | Path | None = None) -> Rig:
     mask = read_spl(names.patch_path())
     action_units = [read_au(p, grid=tuple(mask.shape)) for p in names.au_paths()]
     seen: dict[str, Path] = {}
-    for p, au in zip(names.au_paths(), action_units):
+    for i, (p, au) in enumerate(zip(names.au_paths(), action_units)):
         if au.name in seen:
-            raise InputError(f"{au.name} is defined twice, in {seen[au.name]} and {p}", path)
+            line = names.lines[i] if i < len(names.lines) else None
+            raise InputError(f"{au.name} is defined twice, in {seen[au.name]} and {p}", path, line)
         seen[au.name] = p
     return Rig(mask, tuple(action_units), path)

@@ -60,7 +60,9 @@ class TomlFile:
         self._lines = split_lines(self.text)
 
     def error(self, message: str, line: int | None = None) -> InputError:
-        return InputError(message, self.path, line)
+        """The InputError at ``line``; a file-wide problem (a missing top-level key) is
+        reported at line 1."""
+        return InputError(message, self.path, line if line is not None else 1)
 
     def header_lines(self, name: str) -> list[int]:
         """1-based lines of each ``[[name]]`` (or ``[name]``) header, in order."""
@@ -87,7 +89,9 @@ class TomlFile:
         bad = sorted(set(table) - set(allowed))
         if bad:
             shown = ", ".join(shorten(k) for k in bad[:5]) + (f" (and {len(bad) - 5} more)" if len(bad) > 5 else "")
-            raise self.error(f"{where}: unknown key(s) [{shown}]; expected some of {sorted(allowed)}", line)
+            at = self.key_line(bad[0], line) if isinstance(bad[0], str) else line
+            raise self.error(f"{where}: unknown key(s) [{shown}]; expected some of {sorted(allowed)}",
+                             at if at is not None else 1)
 
     # -- values, checked where they are read ------------------------------------
     def number(self, table: dict, key: str, line: int | None, lo: float = -math.inf, hi: float = math.inf,

@@ -31,7 +31,7 @@ import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import InputError, shorten
 from ..paths import data_dir
 
 __all__ = ["Case", "Manifest", "read_manifest", "golden_path", "resolve_path", "with_changes", "DEFAULTS"]
@@ -171,15 +171,20 @@ def read_manifest(path: str | Path, goldens: str | Path | None = None) -> Manife
     text, data = f.text, f.data
     base = path.resolve().parent
     unknown = set(data) - {"defaults", "case", "goldens"}
-    _check(not unknown, path, None, f"unknown top-level key(s) {sorted(unknown)}; expected [defaults], goldens and [[case]] tables")
+    first = sorted(map(str, unknown))[0] if unknown else ""
+    _check(not unknown, path, f.key_line(first) or f.table_line(first) or 1,
+           f"unknown top-level key(s) {shorten(str(sorted(map(str, unknown))), 200)}; expected [defaults], goldens "
+           "and [[case]] tables")
     defaults_table = data.get("defaults", {})
-    _check(isinstance(defaults_table, dict), path, None, "defaults: expected a table")
+    dline = f.table_line("defaults") or f.key_line("defaults") or 1
+    _check(isinstance(defaults_table, dict), path, dline, "defaults: expected a table")
     bad = set(defaults_table) - set(DEFAULTS) - {"rig"}
-    _check(not bad, path, None, f"[defaults]: unknown key(s) {sorted(bad)}; expected some of {sorted(DEFAULTS) + ['rig']}")
+    _check(not bad, path, dline, f"[defaults]: unknown key(s) {shorten(str(sorted(map(str, bad))), 200)}; expected "
+                                 f"some of {sorted(DEFAULTS) + ['rig']}")
     defaults = _settings(defaults_table, path, None, base)
 
     cases_data = data.get("case", [])
-    _check(isinstance(cases_data, list) and cases_data, path, None, "no cases; expected one or more [[case]] tables")
+    _check(isinstance(cases_data, list) and cases_data, path, 1, "no cases; expected one or more [[case]] tables")
     lines = _case_lines(text)
     cases, seen = [], {}
     for i, table in enumerate(cases_data):
@@ -210,7 +215,7 @@ def read_manifest(path: str | Path, goldens: str | Path | None = None) -> Manife
         cases.append(Case(name=name, line=line, **fields))
     if goldens is None:
         g = data.get("goldens", "goldens")
-        _check(isinstance(g, str) and g, path, None, f"goldens: expected a folder name, got {g!r}")
+        _check(isinstance(g, str) and g, path, f.key_line("goldens") or 1, f"goldens: expected a folder name, got {g!r}")
         goldens = base / g
     return Manifest(path=path, goldens=Path(goldens), cases=tuple(cases))
 
