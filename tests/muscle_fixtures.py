@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from facerender.files.au import read_au
-from facerender.muscles import ActionUnit, Affector, Muscle, Rig, Symmetry, Zipper
+from facerender.muscles import ActionUnit, Affector, Hinge, Muscle, Rig, Symmetry, Zipper
 from facerender.paths import data_dir
 from facerender.skin import SplinePatch
 
@@ -25,13 +25,17 @@ def rig_file(name: str) -> Path:
 
 
 def flat_rig_copy(folder: Path) -> Path:
-    """The bundled rig copied into ``folder`` in the legacy flat layout (every .au and .mus
-    side by side, a face.file naming ``au1.au`` ...), as round one shipped it."""
+    """The bundled rig copied into ``folder`` in the legacy flat layout (every .au, .mus and
+    .hinge side by side, a face.file naming ``au1.au`` ... in the bundled order), as round
+    one shipped it."""
+    from facerender.files.names import read_names
+
     folder.mkdir(parents=True, exist_ok=True)
     for f in RIG_DIR.rglob("*"):
-        if f.is_file() and f.suffix in (".au", ".mus"):
+        if f.is_file() and f.suffix in (".au", ".mus", ".hinge"):
             shutil.copy(f, folder / f.name)
-    (folder / "face.file").write_text("../masks/default.spl\n4\nau1.au\nau2.au\nau4.au\nau12.au\n")
+    names = [Path(ref).name for ref in read_names(RIG_DIR / "face.file").action_units]
+    (folder / "face.file").write_text(f"../masks/default.spl\n{len(names)}\n" + "\n".join(names) + "\n")
     return folder
 
 
@@ -71,3 +75,17 @@ def simple_au(name: str, moves, zipmax: float = 0.2, symmetry=Symmetry.OFF) -> A
 
 def thesis_rig_on_flat(ties=()) -> Rig:
     return Rig(flat_patch(ties=ties), tuple(thesis_action_units()))
+
+
+#: A synthetic jaw: the axis along x behind and above the chin rows of the flat mask.
+JAW = Hinge("jaw", (-0.7, 0.6, -0.4), (0.7, 0.6, -0.4), 60.0,
+            tuple((r, c) for r in (10, 11) for c in range(4, 12)) + ((9, 3), (9, 12)),
+            (1.0,) * 16 + (0.4, 0.4))
+
+
+def jaw_au(name: str = "AU26", zipmax: float = 0.15, hinge: Hinge = JAW) -> ActionUnit:
+    """A MEDIAL AU that turns :data:`JAW` over [0, zipmax] and lifts (9, 7) a little."""
+    lift = Muscle((0.0, 0.0, 1.0), 0.2, ((9, 7),))
+    aff = Affector(0.0, zipmax, (hinge, lift), (f"{name}_0.hinge", f"{name}_1.mus"))
+    zipper = Zipper((0.0, 0.0, -1.1), (0.0, 0.0, -0.95), name, (0.0, -0.95), (aff,))
+    return ActionUnit(name, (0.9, 0.3, 0.3), zipmax, Symmetry.MEDIAL, (zipper,))
