@@ -29,6 +29,7 @@ from ..muscles.model import key_text
 from .geometry import bounds_of, check_part
 from .parts import Frame, Part, SkinPart, cavity_parts
 from .parts.eyes import EyePart
+from .parts.lids import LidPart
 
 __all__ = ["Face", "FaceShape", "default_parts"]
 
@@ -69,7 +70,10 @@ def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
     eye the mask seats, and a dark card behind every other opening."""
     skin = SkinPart(rig.mask, density)
-    return [skin, *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
+    holes = {h.name for h in rig.mask.holes}
+    eyes = [EyePart.for_rig(g, rig) for g in rig.mask.eyes]
+    lids = [LidPart.for_rig(rig.mask, g, rig) for g in rig.mask.eyes if g.name in holes]
+    return [skin, *eyes, *lids, *cavity_parts(rig.mask)]
 
 
 class Face:

@@ -104,7 +104,7 @@ def _cavity(spec, shape, variant):
 
 
 #: material name -> builder(scene spec, the part's shape, variant) -> BSDF dict.
-MATERIALS = {"skin": _skin, "eye": _eye, "cavity": _cavity}
+MATERIALS = {"skin": _skin, "lid": _skin, "eye": _eye, "cavity": _cavity}
 
 
 def part_bsdf(material: str, spec, shape, variant: str) -> dict:

@@ -1,17 +1,18 @@
-"""The moving meshes: built once as in-memory ``mi.Mesh`` es, updated in place per frame.
+"""The moving parts: built once as Mitsuba shapes, updated in place per frame.
 
-Per frame only the positions and normals change (the topology and uv are fixed per
-part). The update goes through ``mi.traverse(scene)``: every moving mesh's
-``vertex_positions`` and ``vertex_normals`` are set, then one ``params.update()``
-rebuilds the acceleration structure. The scene is never reloaded per frame (reloading
-leaks, and costs far more; see ``bench/bench_render.py``).
+Per frame only what moves changes: a mesh's positions and normals (its topology and uv
+are fixed per part), a sphere's transform (a globe turning with the gaze). The update
+goes through ``mi.traverse(scene)``: every moving part sets its parameters
+(``<name>.vertex_positions`` and ``.vertex_normals``; ``<name>.to_world``), then one
+``params.update()`` rebuilds the acceleration structure. The scene is never reloaded
+per frame (reloading leaks, and costs far more; see ``bench/bench_render.py``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["SceneMesh", "MeshUpdater", "mesh_bounds"]
+__all__ = ["SceneMesh", "SceneSphere", "MeshUpdater", "mesh_bounds"]
 
 
 def mesh_bounds(positions: np.ndarray) -> np.ndarray:
@@ -65,16 +66,48 @@ class SceneMesh:
             raise ValueError(f"{self.name}: expected ({self.vertex_count}, 3) positions or normals, got {a.shape}")
         return np.ascontiguousarray(a).ravel()
 
+    def keys(self) -> list:
+        """The scene parameters a frame sets."""
+        return [f"{self.name}.vertex_positions", f"{self.name}.vertex_normals"]
+
+    def set(self, params, shape) -> None:
+        """Put ``shape`` (a MeshShape of this part) into ``params`` (not yet updated)."""
+        params[f"{self.name}.vertex_positions"] = self.float_type(self.flat(shape.positions))
+        params[f"{self.name}.vertex_normals"] = self.float_type(self.flat(shape.normals))
+
+
+class SceneSphere:
+    """A sphere part that moves (a globe turning): its ``to_world`` set per frame.
+
+    Parameters
+    ----------
+    name : str
+        The shape's id in the scene.
+    transform : callable
+        ``transform(shape) -> mi.ScalarTransform4f`` (:func:`facerender.render.parts.sphere_transform`).
+    """
+
+    def __init__(self, name: str, transform):
+        self.name = name
+        self.transform = transform
+
+    def keys(self) -> list:
+        return [f"{self.name}.to_world"]
+
+    def set(self, params, shape) -> None:
+        params[f"{self.name}.to_world"] = self.transform(shape)
+
 
 class MeshUpdater:
-    """Sets the moving meshes of a loaded scene from a frame's shapes, in one update.
+    """Sets the moving parts of a loaded scene from a frame's shapes, in one update.
 
     Parameters
     ----------
     scene : mi.Scene
         The loaded scene holding ``meshes``.
-    meshes : iterable of SceneMesh
-        The parts whose shape changes with the pose.
+    meshes : iterable of SceneMesh, SceneSphere, ...
+        The parts whose shape changes with the pose: each names the parameters it sets
+        (``keys()``) and sets them from its part's shape (``set(params, shape)``).
     """
 
     def __init__(self, scene, meshes):
@@ -82,20 +115,18 @@ class MeshUpdater:
 
         self.meshes = list(meshes)
         params = mi.traverse(scene)
-        keys = [f"{m.name}.{k}" for m in self.meshes for k in ("vertex_positions", "vertex_normals")]
+        keys = [k for m in self.meshes for k in m.keys()]
         missing = [k for k in keys if k not in params]
         if missing:
-            raise RuntimeError(f"scene has no parameters {missing}: are the moving meshes in it under their names?")
+            raise RuntimeError(f"scene has no parameters {missing}: are the moving parts in it under their names?")
         params.keep(keys)
         self._params = params
 
     def update(self, shapes: dict) -> None:
-        """Set every moving mesh from ``shapes`` {part name: MeshShape}, then rebuild once."""
+        """Set every moving part from ``shapes`` {part name: shape}, then rebuild once."""
         if not self.meshes:
             return
         p = self._params
         for m in self.meshes:
-            s = shapes[m.name]
-            p[f"{m.name}.vertex_positions"] = m.float_type(m.flat(s.positions))
-            p[f"{m.name}.vertex_normals"] = m.float_type(m.flat(s.normals))
+            m.set(p, shapes[m.name])
         p.update()

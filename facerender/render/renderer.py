@@ -2,7 +2,7 @@
 
 The scene is loaded once: every part of the face becomes a Mitsuba shape
 (:mod:`facerender.render.parts`), and per frame only the moving meshes are updated in
-place (:class:`~facerender.render.mesh.MeshUpdater`). The shape itself is the face's
+place (:class:`~facerender.render.mesh.MeshUpdater`: meshes, turning globes). The shape itself is the face's
 (:meth:`facerender.face.Face.shape`): this module renders, it does not shape.
 """
 
@@ -89,14 +89,15 @@ class FaceRenderer:
 
     def scene_dict(self, shape):
         """The ``mi.load_dict`` dict of this look with the face in ``shape``, and the
-        :class:`~facerender.render.mesh.SceneMesh` es of the parts that move."""
+        movers (:class:`~facerender.render.mesh.SceneMesh`, ``SceneSphere``) of the parts
+        that move."""
         entries, moving = {}, []
         for part in self.face.parts:
             s = shape[part.name]
-            entry, mesh = part_shape(part.name, s, part_bsdf(part.material, self.spec, s, self.variant))
+            entry, mover = part_shape(part.name, s, part_bsdf(part.material, self.spec, s, self.variant))
             entries[part.name] = entry
-            if mesh is not None and part.moves:
-                moving.append(mesh)
+            if mover is not None and part.moves:
+                moving.append(mover)
         st = self.settings
         d = build_scene_dict(self.spec, entries, camera=self.camera, width=st.width, height=st.height, spp=st.spp,
                              rfilter=st.rfilter, max_depth=st.max_depth)

@@ -35,21 +35,24 @@ def rim_points(patch: SplinePatch, hole: TrimCurve, count: int = 64) -> np.ndarr
     return B @ patch.control_points.reshape(-1, 3)
 
 
-def seat_eyes(patch: SplinePatch, depth_clearance: float = 0.006, margin: float = 1.3) -> tuple:
+def seat_eyes(patch: SplinePatch, depth_clearance: float = 0.02, margin: float = 1.3) -> tuple:
     """Eye globes seated behind the eye openings (holes named ``eye*``) of ``patch``.
 
-    Each globe is centred (in x and z) on its opening's rim, sized to ``margin`` times the
-    rim's radius, and set back so the rim lies ``depth_clearance`` in front of the sphere:
-    the lids then cover the globe's edge and never cut through it.
+    Each globe is centred between its opening's corners (the canthi: the rim's points
+    of least and greatest x), sized to ``margin`` times the opening's half
+    width, and set back so the rim lies ``depth_clearance`` in front of the sphere: room
+    for the lids, which run from the rim over the globe (:mod:`facerender.face.parts.lids`)
+    and never cut through it.
     """
     eyes = []
     for hole in patch.holes:
         if not hole.name.startswith("eye"):
             continue
         rim = rim_points(patch, hole)
-        cx, cz = rim[:, 0].mean(), rim[:, 2].mean()
+        a, b = rim[np.argmin(rim[:, 0])], rim[np.argmax(rim[:, 0])]
+        cx, cz = 0.5 * (a[0] + b[0]), 0.5 * (a[2] + b[2])
         rho = np.hypot(rim[:, 0] - cx, rim[:, 2] - cz)
-        radius = margin * rho.max()
+        radius = margin * 0.5 * (b[0] - a[0])
         # a rim point rho from the axis must be radius + clearance from the centre
         cy = np.max(rim[:, 1] + np.sqrt(np.maximum((radius + depth_clearance) ** 2 - rho**2, 0.0)))
         eyes.append(EyeGlobe(hole.name, np.array([cx, cy, cz]), float(radius)))

@@ -137,21 +137,27 @@ def grid_to_uv(rows, cols, u_knots, v_knots) -> np.ndarray:
     return np.stack([u, v], axis=-1)
 
 
-def _almond(center_rc, half_w, half_h, n=12, droop=0.0, pinch=0.6):
-    """Control polygon (row, col) of an almond-shaped opening."""
+def _almond(center_rc, half_w, half_h, n=12, droop=0.0, pinch=0.6, half_up=None):
+    """Control polygon (row, col) of an almond-shaped opening: ``half_h`` rows below its
+    centre line and ``half_up`` (default ``half_h``) above it."""
     a = np.linspace(0, 2 * np.pi, n, endpoint=False)
     col = center_rc[1] + half_w * np.cos(a)
-    row = center_rc[0] + half_h * np.sin(a) * (1 - pinch * np.cos(a) ** 4)
+    s = np.sin(a)
+    h = np.where(s < 0, half_h if half_up is None else half_up, half_h)
+    row = center_rc[0] + h * s * (1 - pinch * np.cos(a) ** 4)
     row = row + droop * np.cos(a)
     return np.stack([row, col], axis=1)
 
 
 def _holes(u_knots, v_knots) -> tuple:
     shapes = {
-        # the eyes between rows 4 and 5, over columns 9..12 (and 3..6); the inner corner
-        # (toward the nose) a little lower than the outer
-        "eye_l": _almond((4.5, 10.6), 1.1, 0.3, droop=-0.05, pinch=0.7),
-        "eye_r": _almond((4.5, 4.4), 1.1, 0.3, droop=0.05, pinch=0.7),
+        # the eyes' orbital openings between rows 4 and 5, over columns 9..12 (and 3..6):
+        # from the upper lid crease under the eye cover fold (0.8 rows up) to the lower
+        # lid's junction with the cheek (0.6 rows down); the inner corner (toward the
+        # nose) a little lower than the outer. The lids fill them (face/parts/lids.py):
+        # the eye's aperture is the lids', not the skin's.
+        "eye_l": _almond((4.5, 10.6), 1.1, 0.6, n=16, droop=-0.05, pinch=0.7, half_up=0.8),
+        "eye_r": _almond((4.5, 4.4), 1.1, 0.6, n=16, droop=0.05, pinch=0.7, half_up=0.8),
         "nostril_l": _almond((7.55, 8.45), 0.30, 0.22, n=8, pinch=0.2),
         "nostril_r": _almond((7.55, 6.55), 0.30, 0.22, n=8, pinch=0.2),
         # the mouth between rows 9 and 10, its corners next to columns 4 and 11

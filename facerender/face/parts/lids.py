@@ -1,0 +1,327 @@
+"""The eyelids: the upper and lower lid of one eye as one sheet with a thick margin, from
+the skin's rim at the eye opening over the globe to the aperture, and back under itself.
+
+The thesis' "most glaring shortcoming" (7.6) is the missing lids: its eye openings are
+holes in the mask whose edge moves with the brow. Here the mask's eye opening is the
+orbit's (from the upper lid crease to the lower lid's junction with the cheek,
+``skin/sculpt.py``) and this part fills it:
+
+- **the seam**: the lid's outer ring is the skin mesh's own edge around the opening
+  (:func:`~facerender.face.parts.rim.hole_loop`), this frame's positions and normals, so
+  skin and lid meet without a crack on any tessellation;
+- **the aperture** is the lids', not the skin's (:mod:`~facerender.face.parts.aperture`):
+  each rim vertex has a fixed place ``s`` along the upper or the lower margin, and the
+  margins' heights come from the lid AUs (:mod:`~facerender.face.parts.eyerig`) and the
+  globe's elevation. A brow raised by AU2 stretches the lid; it does not bare the sclera;
+- **the profile** of every column, in the globe's spherical coordinates: from the rim
+  down onto the globe (the radius falling as ``(1 - t)^3``: the lid hugs the globe and
+  leaves a crease at the rim), along it to the margin, round the margin's edge
+  (:data:`THICKNESS` thick, a half circle) and back under the lid against the globe (the
+  conjunctival side, :data:`BACK_DEGREES` long), so the lid has a real edge;
+- **the collision constraint**, every frame: no vertex but the seam's lies closer to the
+  globe's centre than its radius plus :data:`CLEARANCE` (:func:`clear_of_globe`). The
+  globe is a sphere, so turning it (gaze) changes nothing here. As the margins move, the
+  sheet slides over the globe: its angles change, its distance does not.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..geometry import MeshShape
+from .aperture import Canthi, margins
+from .base import Frame, Part
+from .eyerig import EyeDrive, LidState, eye_side
+from .rim import hole_loop
+
+__all__ = ["LidPart", "clear_of_globe", "to_globe", "from_globe", "THICKNESS", "CLEARANCE"]
+
+#: The lid margin's thickness (anterior to posterior edge), mask units (about 1.3 mm at
+#: the mask's 92 mm a unit).
+THICKNESS = 0.014
+#: How close any lid vertex may come to the globe's surface, mask units; the lid's back
+#: lies at this distance.
+CLEARANCE = 0.003
+#: Rows of the profile: from the rim to the margin's front edge, round the edge, and
+#: back under the lid.
+FRONT_ROWS, EDGE_ROWS, BACK_ROWS = 12, 4, 3
+#: How far the lid's back runs from the margin under the lid, degrees.
+BACK_DEGREES = 14.0
+#: How much of the skin rim's movement at the corners the canthi follow.
+CANTHUS_FOLLOW = 0.5
+#: The front's end tangents, as a fraction of its span (cubic Hermite, :meth:`LidPart._front`).
+FRONT_TANGENT = 1.0
+
+
+def to_globe(p: np.ndarray, centre: np.ndarray, lateral: float):
+    """Points (..., 3) as the globe's (alpha, el, rho): degrees from the front toward the
+    lateral side (``lateral`` = +1 when that is +x, the left eye), degrees up, distance."""
+    d = np.asarray(p, np.float64) - centre
+    rho = np.sqrt((d * d).sum(axis=-1))
+    alpha = np.degrees(np.arctan2(lateral * d[..., 0], -d[..., 1]))
+    el = np.degrees(np.arcsin(np.clip(d[..., 2] / np.maximum(rho, 1e-12), -1.0, 1.0)))
+    return alpha, el, rho
+
+
+def from_globe(alpha, el, rho, centre: np.ndarray, lateral: float) -> np.ndarray:
+    """The inverse of :func:`to_globe`: (..., 3) float64."""
+    a, e = np.radians(alpha), np.radians(el)
+    d = np.stack([lateral * np.sin(a) * np.cos(e), -np.cos(a) * np.cos(e), np.sin(e)], axis=-1)
+    return centre + np.asarray(rho)[..., None] * d
+
+
+def clear_of_globe(points: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+    """The collision constraint: every point closer than ``radius`` to ``centre`` moved out
+    along its ray from the centre onto that sphere; others as they are. (N, 3) -> (N, 3).
+
+    >>> clear_of_globe(np.array([[0.0, 0.5, 0.0], [0.0, 2.0, 0.0]]), np.zeros(3), 1.0).tolist()
+    [[0.0, 1.0, 0.0], [0.0, 2.0, 0.0]]
+    """
+    d = points - centre
+    r = np.sqrt((d * d).sum(axis=-1, keepdims=True))
+    inside = r < radius
+    if not inside.any():
+        return points
+    return np.where(inside, centre + d * (radius / np.maximum(r, 1e-12)), points)
+
+
+class LidPart(Part):
+    """The two lids of one eye.
+
+    Parameters
+    ----------
+    mask : facerender.skin.SplinePatch
+        The rest mask: its eye opening (the hole named like the globe) and rest surface
+        place the rim's vertices along the margins, and its globe is the one the lids wrap.
+    globe : facerender.skin.EyeGlobe
+    drive : EyeDrive, optional
+        The lid AUs of the rig (:meth:`EyeDrive.from_rig`); None: the lids never move
+        but with the skin.
+    """
+
+    material = "lid"
+
+    def __init__(self, mask, globe, drive: EyeDrive | None = None):
+        self.mask = mask
+        self.globe = globe
+        self.side = eye_side(globe.name)
+        self.name = f"lid_{globe.name.split('_')[-1]}"
+        self.drive = drive or EyeDrive()
+        self.hole = next(h for h in mask.holes if h.name == globe.name)
+        self.centre = np.asarray(globe.center, np.float64)
+        self.radius = float(globe.radius)
+        # +1 where the lateral side is +x (the face's left eye sits at x > 0)
+        self.lateral = 1.0 if self.centre[0] >= 0 else -1.0
+        self.canthi = self._canthi()
+        self._topology = None
+
+    @classmethod
+    def for_rig(cls, mask, globe, rig) -> "LidPart":
+        return cls(mask, globe, EyeDrive.from_rig(rig, eye_side(globe.name)))
+
+    # -- fixed per mask ----------------------------------------------------------------
+    def _canthi(self) -> Canthi:
+        """The aperture's corners: the rest rim's most medial and most lateral points."""
+        from ...skin.orifices import rim_points
+
+        alpha, el, _ = to_globe(rim_points(self.mask, self.hole, 256), self.centre, self.lateral)
+        i, j = int(np.argmin(alpha)), int(np.argmax(alpha))
+        return Canthi((float(alpha[i]), float(el[i])), (float(alpha[j]), float(el[j])))
+
+    def setup(self, skin_uv: np.ndarray, skin_faces: np.ndarray) -> dict:
+        """What is fixed for a skin tessellation: the rim loop (from the medial corner,
+        over the top, back along the bottom), each rim vertex's margin and place ``s``
+        on it, and the sheet's triangles."""
+        from ...skin.tessellate import surface_basis
+
+        loop = hole_loop(skin_uv, skin_faces, self.hole)
+        rest = surface_basis(self.mask, np.asarray(skin_uv, np.float64)[loop])[0] @ self.mask.control_points.reshape(-1, 3)
+        alpha, el, _ = to_globe(rest, self.centre, self.lateral)
+        (am, em), (al, el_) = self.canthi.medial, self.canthi.lateral
+        start = int(np.argmin((alpha - am) ** 2 + (el - em) ** 2))
+        end = int(np.argmin((alpha - al) ** 2 + (el - el_) ** 2))
+        loop, alpha, el = (np.roll(x, -start) for x in (loop, alpha, el))
+        end = (end - start) % len(loop)
+        # over the top first: reverse the loop (keeping the medial corner first) if the
+        # way to the lateral corner runs along the bottom
+        if end + 1 < len(loop) and el[1:end].mean() < el[end + 1:].mean():
+            loop, alpha, el = (np.roll(x[::-1], 1) for x in (loop, alpha, el))
+            end = len(loop) - end
+        K = len(loop)
+        upper = np.zeros(K, bool)
+        upper[:end + 1] = True
+        s = np.empty(K)
+        for part in (np.arange(0, end + 1), np.r_[end:K, 0]):
+            step = np.hypot(np.diff(alpha[part]), np.diff(el[part]))
+            arc = np.r_[0.0, np.cumsum(step)]
+            t = arc / max(arc[-1], 1e-12)
+            s[part] = t if part[0] == 0 else 1.0 - t
+        s[0], s[end] = 0.0, 1.0
+        rows = FRONT_ROWS + EDGE_ROWS + BACK_ROWS + 1
+        j, k = np.meshgrid(np.arange(rows - 1), np.arange(K), indexing="ij")
+        a = j * K + k
+        b = j * K + (k + 1) % K
+        quads = np.stack([a, b, b + K, a + K], axis=-1).reshape(-1, 4)
+        v, u = np.meshgrid(np.linspace(0.0, 1.0, rows), np.arange(K) / K, indexing="ij")
+        f = dict(loop=loop, upper=upper, s=s, order_upper=np.argsort(s[upper]), order_lower=np.argsort(s[~upper]),
+                 quads=quads, faces=None, uv=np.stack([u.ravel(), v.ravel()], axis=1), rows=rows)
+        f["rest_rims"] = self._rims(f, el)
+        f["end"], f["rest_corners"] = end, ((alpha[0], alpha[end]), (el[0], el[end]))
+        return f
+
+    @staticmethod
+    def _rims(f: dict, rim_el: np.ndarray) -> tuple:
+        """The rim's height above and below the aperture at every column's ``s``."""
+        s, up = f["s"], f["upper"]
+        ou, ol = f["order_upper"], f["order_lower"]
+        return (np.interp(s, s[up][ou], rim_el[up][ou]), np.interp(s, s[~up][ol], rim_el[~up][ol]))
+
+    def _setup_for(self, skin) -> dict:
+        if self._topology is None or self._topology[0] is not skin.faces:
+            self._topology = (skin.faces, self.setup(np.asarray(skin.uv), np.asarray(skin.faces)))
+        return self._topology[1]
+
+    # -- per frame ---------------------------------------------------------------------
+    def state(self, pose) -> LidState:
+        return self.drive.lid_state(pose)
+
+    def margins(self, frame: Frame, f: dict, rim_alpha: np.ndarray, rim_el: np.ndarray):
+        """(alpha, el) of every column's margin, degrees, this frame.
+
+        The canthi move :data:`CANTHUS_FOLLOW` of the way the skin's rim moves at them
+        (the rim vertices at the corners, columns 0 and ``end``): the canthal tendons hold
+        them to the bone, but a brow or a cheek dragging the skin there tilts them, and
+        the lids do not fold over each other at the corners."""
+        eye = frame.shapes.get(self.globe.name)
+        elevation = float(np.degrees(np.arcsin(np.clip(eye.forward[2], -1, 1)))) if eye is not None else 0.0
+        rims = (*self._rims(f, rim_el), *f["rest_rims"])
+        (am, em), (al, el) = self.canthi.medial, self.canthi.lateral
+        end, (ra, re) = f["end"], f["rest_corners"]
+        c = CANTHUS_FOLLOW
+        canthi = Canthi((am + c * (rim_alpha[0] - ra[0]), em + c * (rim_el[0] - re[0])),
+                        (al + c * (rim_alpha[end] - ra[1]), el + c * (rim_el[end] - re[1])))
+        alpha, el_u, el_l = margins(f["s"], canthi, self.state(frame.pose), elevation, rims)
+        return alpha, np.where(f["upper"], el_u, el_l)
+
+    def shape(self, frame: Frame) -> MeshShape:
+        skin = frame.shapes["skin"]
+        f = self._setup_for(skin)
+        loop, up = f["loop"], f["upper"]
+        A = np.asarray(skin.positions, np.float64)[loop]
+        a_rim, e_rim, r_rim = to_globe(A, self.centre, self.lateral)
+        a_m, e_m = self.margins(frame, f, a_rim, e_rim)
+        K = len(loop)
+        # the direction into the aperture at each column's margin (degrees (alpha, el)):
+        # perpendicular to the margin curve. The columns run clockwise in (alpha, el)
+        # (medial corner, over the top, back along the bottom), so the inside is on the
+        # right: down for the upper lid, up for the lower, toward the middle at the corners
+        tang = np.stack([np.roll(a_m, -1) - np.roll(a_m, 1), np.roll(e_m, -1) - np.roll(e_m, 1)], axis=1)
+        inward = np.stack([tang[:, 1], -tang[:, 0]], axis=1)
+        inward /= np.maximum(np.linalg.norm(inward, axis=1, keepdims=True), 1e-12)
+        R, t = self.radius, THICKNESS
+        back = R + CLEARANCE
+        deg = np.degrees(1.0 / (back + t / 2))  # degrees per mask unit at the margin
+        # the centre of the margin's half circle: t/2 back from the tip, mid-thickness
+        ca = a_m - inward[:, 0] * (t / 2) * deg
+        ce = e_m - inward[:, 1] * (t / 2) * deg
+        cr = back + t / 2
+        # front: rim -> the margin's front edge
+        fa, fe, fr = self._front(A, np.asarray(skin.normals, np.float64)[loop], (a_rim, e_rim, r_rim),
+                                 (ca, ce, cr + t / 2), inward)
+        # round the edge: psi from the front (0) through the tip (pi/2) to the back (pi)
+        psi = np.linspace(0.0, np.pi, EDGE_ROWS + 1)[1:, None]
+        ea = ca + inward[:, 0] * (t / 2) * np.sin(psi) * deg
+        ee = ce + inward[:, 1] * (t / 2) * np.sin(psi) * deg
+        er = np.broadcast_to(cr + (t / 2) * np.cos(psi), ea.shape)
+        # back: under the lid, against the globe
+        tb = np.linspace(0.0, 1.0, BACK_ROWS + 1)[1:, None]
+        ba = ca - inward[:, 0] * BACK_DEGREES * tb
+        be = ce - inward[:, 1] * BACK_DEGREES * tb
+        br = np.full_like(ba, back)
+        alpha = np.concatenate([fa, ea, ba])
+        el = np.concatenate([fe, ee, be])
+        rho = np.concatenate([fr, er, br])
+        P = from_globe(alpha, el, rho, self.centre, self.lateral)  # (rows, K, 3)
+        P[1:] = clear_of_globe(P[1:].reshape(-1, 3), self.centre, R + CLEARANCE).reshape(-1, K, 3)
+        P[0] = A
+        N = self._normals(P)
+        N[0] = np.asarray(skin.normals, np.float64)[loop]
+        if f["faces"] is None:
+            f["faces"] = self._faces(f["quads"], P, N)
+        dtype = np.asarray(skin.positions).dtype
+        return MeshShape(P.reshape(-1, 3).astype(dtype), N.reshape(-1, 3).astype(dtype), f["uv"], f["faces"])
+
+    def _front(self, A, normals, rim, edge, inward):
+        """The lid's front, rim to the margin's front edge: (alpha, el, rho), each
+        (FRONT_ROWS + 1, K). A cubic Hermite curve in the globe's coordinates that leaves
+        the rim along the skin (across the rim, into the opening: no crease at the seam)
+        and arrives along the globe's surface, heading into the aperture."""
+        a0, e0, r0 = rim
+        a1, e1, r1 = edge
+        # the skin's direction across the rim: perpendicular to the rim and the normal
+        along = np.roll(A, -1, axis=0) - np.roll(A, 1, axis=0)
+        d = np.cross(normals, along)
+        d /= np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-12)
+        p = A - self.centre
+        r = np.linalg.norm(p, axis=1)
+        ar, er = np.radians(a0), np.radians(e0)
+        lat = self.lateral
+        e_alpha = np.stack([lat * np.cos(ar), np.sin(ar), np.zeros_like(ar)], axis=1)
+        e_el = np.stack([-lat * np.sin(ar) * np.sin(er), np.cos(ar) * np.sin(er), np.cos(er)], axis=1)
+        da = np.degrees((d * e_alpha).sum(axis=1) / (r * np.maximum(np.cos(er), 1e-6)))
+        de = np.degrees((d * e_el).sum(axis=1) / r)
+        dr = (d * p).sum(axis=1) / r
+        # into the opening (toward the margin); where the skin runs across the way to the
+        # margin (at the corners, a rim the brow pulled aside) the chord takes over, so
+        # neighbouring columns do not fold over each other
+        span = np.hypot(a1 - a0, e1 - e0)  # degrees, rim to edge
+        chord = np.stack([a1 - a0, e1 - e0], axis=1) / np.maximum(span, 1e-9)[:, None]
+        step = np.maximum(np.hypot(da, de), 1e-9)
+        skin = np.stack([da, de], axis=1) / step[:, None]
+        agree = (skin * chord).sum(axis=1)
+        flip = np.where(agree < 0, -1.0, 1.0)
+        skin, dr, agree = skin * flip[:, None], dr * flip / step, np.abs(agree)
+        w = np.clip((agree - 0.5) / 0.4, 0.0, 1.0)[:, None]
+        start = w * skin + (1 - w) * chord
+        start /= np.maximum(np.linalg.norm(start, axis=1, keepdims=True), 1e-9)
+        k = FRONT_TANGENT * span
+        t = np.linspace(0.0, 1.0, FRONT_ROWS + 1)[:, None]
+        h00, h10 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t
+        h01, h11 = -2 * t**3 + 3 * t**2, t**3 - t**2
+        fa = h00 * a0 + h10 * k * start[:, 0] + h01 * a1 + h11 * k * inward[:, 0]
+        fe = h00 * e0 + h10 * k * start[:, 1] + h01 * e1 + h11 * k * inward[:, 1]
+        # the skin's slope toward the globe where it leads; none where the chord does;
+        # arriving along the globe: no radial slope
+        fr = h00 * r0 + h10 * k * dr * w[:, 0] + h01 * r1
+        return fa, fe, fr
+
+    def _normals(self, P: np.ndarray) -> np.ndarray:
+        """Unit normals of the sheet (rows, K, 3), out of the lid's front (away from the
+        globe there; the back, folded under, faces the globe)."""
+        dk = np.roll(P, -1, axis=1) - np.roll(P, 1, axis=1)
+        dj = np.empty_like(P)
+        dj[1:-1] = P[2:] - P[:-2]
+        dj[0], dj[-1] = P[1] - P[0], P[-1] - P[-2]
+        n = np.cross(dk, dj)
+        # orient: the front's middle row faces away from the globe
+        mid = FRONT_ROWS // 2
+        if ((n[mid] * (P[mid] - self.centre)).sum() < 0):
+            n = -n
+        length = np.linalg.norm(n, axis=-1, keepdims=True)
+        radial = (P - self.centre) / np.linalg.norm(P - self.centre, axis=-1, keepdims=True)
+        return np.where(length > 1e-12, n / np.maximum(length, 1e-12), radial)
+
+    @staticmethod
+    def _faces(quads: np.ndarray, P: np.ndarray, N: np.ndarray) -> np.ndarray:
+        """Triangles wound counter-clockwise seen from the side the normals face."""
+        tri = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+        p, n = P.reshape(-1, 3), N.reshape(-1, 3)
+        cross = np.cross(p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]])
+        facing = (cross * n[tri].sum(axis=1)).sum(axis=1)
+        if np.sum(facing < 0) > np.sum(facing > 0):
+            tri = tri[:, ::-1]
+        return np.ascontiguousarray(tri, np.int32)
+
+    def for_mask(self, mask) -> "LidPart":
+        globe = next(g for g in mask.eyes if g.name == self.globe.name)
+        return LidPart(mask, globe, self.drive)
