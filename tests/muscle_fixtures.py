@@ -31,7 +31,11 @@ def flat_rig_copy(folder: Path) -> Path:
     for f in RIG_DIR.rglob("*"):
         if f.is_file() and f.suffix in (".au", ".mus"):
             shutil.copy(f, folder / f.name)
-    (folder / "face.file").write_text("../masks/default.spl\n4\nau1.au\nau2.au\nau4.au\nau12.au\n")
+    from facerender.files.names import read_names
+    from facerender.paths import default_rig
+
+    aus = [Path(a).name for a in read_names(default_rig()).action_units]
+    (folder / "face.file").write_text(f"../masks/default.spl\n{len(aus)}\n" + "\n".join(aus) + "\n")
     return folder
 
 

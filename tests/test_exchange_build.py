@@ -57,11 +57,14 @@ def test_every_part_exported_generically(face, asset):
 def test_blendshapes_only_where_a_zipper_moves_a_part(face, asset):
     moved = {(b.name, b.part) for b in asset.blendshapes}
     labels = {face.rig.zipper(k).label for k in face.rig.zipper_keys()}
-    assert {name for name, part in moved if part == "skin"} == labels
+    sideways = {label for label in labels if label.startswith(("AU61", "AU62"))}  # turn the globes, move no skin
+    assert {name for name, part in moved if part == "skin"} == labels - sideways
+    # a globe turns with the gaze zippers of its side, and only with them
+    assert {name for name, part in moved if part == "eye_l"} == {f"AU6{n}L" for n in (1, 2, 3, 4)}
     # the tag rides on the left lip corner: AU12L moves it, the brows do not
     assert ("AU12L", "tag") in moved and not any(part == "tag" and name.startswith("AU1") and name != "AU12L"
                                                  and name != "AU12R" for name, part in moved)
-    assert not any(part.startswith(("eye", "cavity")) for _, part in moved)
+    assert not any(part.startswith("cavity") for _, part in moved)
 
 
 def test_blend_is_exact_at_a_level_of_one_zipper(face, asset):

@@ -16,7 +16,7 @@ def test_all_printed_muscle_files_ship():
     want |= {f"{a}_{i}.mus" for a in sides if a.startswith("AU1") and not a.startswith("AU12") for i in range(3)}
     want |= {f"{a}_{i}.mus" for a in sides if a.startswith("AU4") for i in range(5)}
     want |= {f"{a}_{i}.mus" for a in sides if a.startswith("AU12") for i in range(4)}
-    assert set(MUSCLE_FILES) == want
+    assert want <= set(MUSCLE_FILES)  # the appendix's, among the rig's others
 
 
 @pytest.mark.parametrize("name", MUSCLE_FILES)

@@ -1,10 +1,12 @@
 """load_rig: the default rig, and a bad rig stopping at the file that is wrong."""
 
 import shutil
+from pathlib import Path
 
 import pytest
 
 from facerender.errors import InputError
+from facerender.files.names import read_names
 from facerender.files.rig import load_rig
 from facerender.paths import default_mask, default_rig
 from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
@@ -12,7 +14,8 @@ from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
 def test_default_rig():
     rig = load_rig()
-    assert rig.au_names() == ["AU1", "AU2", "AU4", "AU12"]
+    assert rig.au_names()[:4] == ["AU1", "AU2", "AU4", "AU12"]  # the appendix's, first
+    assert {"AU5", "AU41", "AU42", "AU43", "AU45", "AU46", "AU61", "AU62", "AU63", "AU64"} <= set(rig.au_names())
     assert rig.mask.shape == (12, 16)
     assert rig.source == default_rig()
     assert load_rig(default_rig()).zipper_keys() == rig.zipper_keys()
@@ -49,7 +52,9 @@ def test_bad_mask_reported_in_the_mask(rig_copy):
 
 def test_one_folder_per_au_and_the_legacy_flat_layout_read_alike(tmp_path):
     """data/rig/auN/ holds each AU with its muscles; round one's flat folder still reads."""
-    assert sorted(p.parent.name for p in RIG_DIR.glob("*/*.au")) == ["au1", "au12", "au2", "au4"]
+    listed = [Path(a).parent.name for a in read_names(default_rig()).action_units]
+    assert sorted(p.parent.name for p in RIG_DIR.glob("*/*.au")) == sorted(listed)
+    assert listed[:4] == ["au1", "au2", "au4", "au12"]
     (tmp_path / "masks").mkdir()
     shutil.copy(default_mask(), tmp_path / "masks")
     flat = load_rig(flat_rig_copy(tmp_path / "flat") / "face.file")

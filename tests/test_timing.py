@@ -214,7 +214,7 @@ def test_cli_compiles_to_a_script_that_validates(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     assert read_script(out, load_rig()).num_frames == timeline_frames(read_timeline(p))
-    bad = write(tmp_path, "fps = 24\n[[event]]\nau = 45\nstart = 0\n", "bad.toml")
+    bad = write(tmp_path, "fps = 24\n[[event]]\nau = 45\nside = \"L\"\nstart = 0\n", "bad.toml")  # a blink is both eyes
     run = subprocess.run([sys.executable, "-m", "facerender", "timeline", str(bad), "--out", str(out)],
                          capture_output=True, text=True)
     assert run.returncode == 2 and run.stderr.count("\n") == 1 and f"{bad}:2:" in run.stderr

@@ -8,7 +8,7 @@ or places the eyes on its own.
 >>> from facerender.files.rig import load_rig
 >>> face = Face(load_rig(), density=2000)
 >>> [p.name for p in face.parts]
-['skin', 'eye_l', 'eye_r', 'cavity_nostril_l', 'cavity_nostril_r', 'cavity_mouth']
+['skin', 'eye_l', 'eye_r', 'lid_l', 'lid_r', 'cavity_nostril_l', 'cavity_nostril_r', 'cavity_mouth']
 >>> shape = face.shape("12")
 >>> shape["skin"].positions.shape[1], shape["eye_l"].radius > 0
 (3, True)
@@ -68,7 +68,8 @@ class FaceShape:
 
 def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
-    eye the mask seats, and a dark card behind every other opening."""
+    eye the mask seats (turned by the rig's gaze AUs), the lids in each eye's opening
+    (moved by its lid AUs), and a dark card behind every other opening."""
     skin = SkinPart(rig.mask, density)
     holes = {h.name for h in rig.mask.holes}
     eyes = [EyePart.for_rig(g, rig) for g in rig.mask.eyes]

@@ -245,7 +245,10 @@ class LidPart(Part):
         P[1:] = clear_of_globe(P[1:].reshape(-1, 3), self.centre, R + CLEARANCE).reshape(-1, K, 3)
         P[0] = A
         N = self._normals(P)
-        N[0] = np.asarray(skin.normals, np.float64)[loop]
+        # the seam shades as the skin does (no shading edge), except where the lid turns
+        # away from the skin's side (at a corner)
+        n_skin = np.asarray(skin.normals, np.float64)[loop]
+        N[0] = np.where(((n_skin * N[0]).sum(axis=1) > 0.2)[:, None], n_skin, N[0])
         if f["faces"] is None:
             f["faces"] = self._faces(f["quads"], P, N)
         dtype = np.asarray(skin.positions).dtype
