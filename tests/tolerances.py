@@ -80,3 +80,11 @@ ADAPTIVE_COVERAGE_ATOL = 2 / 64
 ADAPTIVE_FLIP_MAX = 0.01
 # The fundamental-form curvature against II/I over 720 directions (finite differences).
 CURVATURE_RTOL = 1e-3
+# --- the eyes (tests/test_face_lids.py, test_face_gaze.py) ---------------------------
+# At rest, at least this share of each iris is seen from a frontal camera (measured 0.87).
+IRIS_VISIBLE_MIN = 0.7
+# A margin that "does not move" moves by at most this (degrees on the globe).
+LID_STILL_DEG = 0.5
+# With the brows raised (1+2) the opening's inner corner rides up the globe and a few
+# lid triangles there fold: at most this share (measured 3 of 1,500 at density 3000).
+LID_FOLD_MAX_SHARE = 0.01

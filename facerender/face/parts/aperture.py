@@ -107,7 +107,7 @@ def margins(s: np.ndarray, canthi: Canthi, state, elevation: float = 0.0, rims=N
     if rims is not None:
         rim_u, rim_l, rest_u, rest_l = rims
         upper = upper + np.minimum(rim_u - rest_u, 0.0) * np.sqrt(bu)
-        lower = lower + np.maximum(rim_l - rest_l, 0.0) * np.sqrt(bl)
+        lower = lower + np.maximum(rim_l - rest_l, 0.0) * bl
         upper = np.minimum(upper, np.maximum(rim_u - RIM_GAP * bu, base))
         lower = np.maximum(lower, np.minimum(rim_l + RIM_GAP * bl, base))
     meet = upper < lower

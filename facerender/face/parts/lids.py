@@ -85,6 +85,15 @@ def clear_of_globe(points: np.ndarray, centre: np.ndarray, radius: float) -> np.
     return np.where(inside, centre + d * (radius / np.maximum(r, 1e-12)), points)
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b over the last axis (np.cross's overhead is most of the cost at this size)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
 class LidPart(Part):
     """The two lids of one eye.
 
@@ -167,6 +176,20 @@ class LidPart(Part):
                  quads=quads, faces=None, uv=np.stack([u.ravel(), v.ravel()], axis=1), rows=rows)
         f["rest_rims"] = self._rims(f, el)
         f["end"], f["rest_corners"] = end, ((alpha[0], alpha[end]), (el[0], el[end]))
+        # per column and per row, fixed: neighbours round the ring, the margin's taper,
+        # the profile's weights
+        f["next"], f["prev"] = np.roll(np.arange(K), -1), np.roll(np.arange(K), 1)
+        taper = np.sqrt(np.sin(np.pi * s))
+        f["half_thickness"] = THICKNESS * taper / 2
+        f["deg"] = np.degrees(1.0 / (self.radius + CLEARANCE + THICKNESS / 2))  # degrees a unit, at the margin
+        t = np.linspace(0.0, 1.0, FRONT_ROWS + 1)[:, None]
+        f["lin"] = t
+        f["hermite"] = (2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2)
+        psi = np.linspace(0.0, np.pi, EDGE_ROWS + 1)[1:, None]
+        f["psi"] = (np.sin(psi), np.cos(psi))
+        f["back"] = np.linspace(0.0, 1.0, BACK_ROWS + 1)[1:, None] * taper * BACK_DEGREES
+        # the normals' sign: the rest front faces away from the globe (set on first use)
+        f["orient"] = 1.0
         return f
 
     @staticmethod
@@ -206,113 +229,97 @@ class LidPart(Part):
     def shape(self, frame: Frame) -> MeshShape:
         skin = frame.shapes["skin"]
         f = self._setup_for(skin)
-        loop, up = f["loop"], f["upper"]
+        loop, K = f["loop"], len(f["loop"])
         A = np.asarray(skin.positions, np.float64)[loop]
+        n_skin = np.asarray(skin.normals, np.float64)[loop]
         a_rim, e_rim, r_rim = to_globe(A, self.centre, self.lateral)
         a_m, e_m = self.margins(frame, f, a_rim, e_rim)
-        K = len(loop)
         # the direction into the aperture at each column's margin (degrees (alpha, el)):
         # perpendicular to the margin curve. The columns run clockwise in (alpha, el)
         # (medial corner, over the top, back along the bottom), so the inside is on the
-        # right: down for the upper lid, up for the lower, toward the middle at the corners
-        tang = np.stack([np.roll(a_m, -1) - np.roll(a_m, 1), np.roll(e_m, -1) - np.roll(e_m, 1)], axis=1)
-        inward = np.stack([tang[:, 1], -tang[:, 0]], axis=1)
-        inward /= np.maximum(np.linalg.norm(inward, axis=1, keepdims=True), 1e-12)
-        R, t = self.radius, THICKNESS
-        back = R + CLEARANCE
-        deg = np.degrees(1.0 / (back + t / 2))  # degrees per mask unit at the margin
-        # the centre of the margin's half circle: t/2 back from the tip, mid-thickness
-        ca = a_m - inward[:, 0] * (t / 2) * deg
-        ce = e_m - inward[:, 1] * (t / 2) * deg
-        cr = back + t / 2
+        # right: down for the upper lid, up for the lower; along the eye at the corners
+        nxt, prv = f["next"], f["prev"]
+        ia, ie = e_m[nxt] - e_m[prv], a_m[prv] - a_m[nxt]
+        norm = np.maximum(np.sqrt(ia * ia + ie * ie), 1e-12)
+        ia, ie = ia / norm, ie / norm
+        ia[0], ie[0], ia[f["end"]], ie[f["end"]] = 1.0, 0.0, -1.0, 0.0
+        # the margin: THICKNESS thick (thinning to nothing at the corners, where the lids
+        # join), round: a half circle about (ca, ce, cr), t/2 back from the tip
+        half = f["half_thickness"]
+        back = self.radius + CLEARANCE
+        ca, ce, cr = a_m - ia * half * f["deg"], e_m - ie * half * f["deg"], back + half
+        rows = f["rows"]
+        alpha, el, rho = (np.empty((rows, K)) for _ in range(3))
+        F, E = FRONT_ROWS + 1, FRONT_ROWS + 1 + EDGE_ROWS
         # front: rim -> the margin's front edge
-        fa, fe, fr = self._front(A, np.asarray(skin.normals, np.float64)[loop], (a_rim, e_rim, r_rim),
-                                 (ca, ce, cr + t / 2), inward)
-        # round the edge: psi from the front (0) through the tip (pi/2) to the back (pi)
-        psi = np.linspace(0.0, np.pi, EDGE_ROWS + 1)[1:, None]
-        ea = ca + inward[:, 0] * (t / 2) * np.sin(psi) * deg
-        ee = ce + inward[:, 1] * (t / 2) * np.sin(psi) * deg
-        er = np.broadcast_to(cr + (t / 2) * np.cos(psi), ea.shape)
-        # back: under the lid, against the globe
-        tb = np.linspace(0.0, 1.0, BACK_ROWS + 1)[1:, None]
-        ba = ca - inward[:, 0] * BACK_DEGREES * tb
-        be = ce - inward[:, 1] * BACK_DEGREES * tb
-        br = np.full_like(ba, back)
-        alpha = np.concatenate([fa, ea, ba])
-        el = np.concatenate([fe, ee, be])
-        rho = np.concatenate([fr, er, br])
+        lin = f["lin"]
+        alpha[:F] = a_rim + (ca - a_rim) * lin
+        el[:F] = e_rim + (ce - e_rim) * lin
+        rho[:F] = self._front_depth(f, A, n_skin, r_rim, ca, ce, cr + half)
+        # round the edge: from the front through the tip to the back
+        sin_psi, cos_psi = f["psi"]
+        alpha[F:E] = ca + ia * (half * f["deg"]) * sin_psi
+        el[F:E] = ce + ie * (half * f["deg"]) * sin_psi
+        rho[F:E] = cr + half * cos_psi
+        # back: under the lid, against the globe, shorter toward the corners
+        tb = f["back"]
+        alpha[E:] = ca - ia * tb
+        el[E:] = ce - ie * tb
+        rho[E:] = back
+        # the collision constraint: nothing closer to the globe's centre than its radius
+        # plus CLEARANCE (rho clamped: each point moved out along its ray from the centre)
+        np.maximum(rho, back, out=rho)
         P = from_globe(alpha, el, rho, self.centre, self.lateral)  # (rows, K, 3)
-        P[1:] = clear_of_globe(P[1:].reshape(-1, 3), self.centre, R + CLEARANCE).reshape(-1, K, 3)
         P[0] = A
-        N = self._normals(P)
+        N = self._normals(P, f)
+        if f["faces"] is None:  # first sight of this tessellation: the front faces away from the globe
+            mid = FRONT_ROWS // 2
+            if (N[mid] * (P[mid] - self.centre)).sum() < 0:
+                f["orient"], N = -1.0, -N
         # the seam shades as the skin does (no shading edge), except where the lid turns
         # away from the skin's side (at a corner)
-        n_skin = np.asarray(skin.normals, np.float64)[loop]
         N[0] = np.where(((n_skin * N[0]).sum(axis=1) > 0.2)[:, None], n_skin, N[0])
         if f["faces"] is None:
             f["faces"] = self._faces(f["quads"], P, N)
         dtype = np.asarray(skin.positions).dtype
         return MeshShape(P.reshape(-1, 3).astype(dtype), N.reshape(-1, 3).astype(dtype), f["uv"], f["faces"])
 
-    def _front(self, A, normals, rim, edge, inward):
-        """The lid's front, rim to the margin's front edge: (alpha, el, rho), each
-        (FRONT_ROWS + 1, K). A cubic Hermite curve in the globe's coordinates that leaves
-        the rim along the skin (across the rim, into the opening: no crease at the seam)
-        and arrives along the globe's surface, heading into the aperture."""
-        a0, e0, r0 = rim
-        a1, e1, r1 = edge
+    def _front_depth(self, f, A, normals, r0, a1, e1, r1) -> np.ndarray:
+        """The front's distance from the globe's centre, rim (r0) to the margin's front
+        edge (r1), (FRONT_ROWS + 1, K): a cubic Hermite curve that leaves the rim with the
+        skin's slope toward the globe (no crease at the seam) and arrives along the
+        globe's surface. (Across, the front runs straight in the globe's angles, so
+        neighbouring columns never cross.)"""
         # the skin's direction across the rim: perpendicular to the rim and the normal
-        along = np.roll(A, -1, axis=0) - np.roll(A, 1, axis=0)
-        d = np.cross(normals, along)
-        d /= np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-12)
+        g = A[f["next"]] - A[f["prev"]]
+        d = _cross(normals, g)
         p = A - self.centre
-        r = np.linalg.norm(p, axis=1)
-        ar, er = np.radians(a0), np.radians(e0)
-        lat = self.lateral
-        e_alpha = np.stack([lat * np.cos(ar), np.sin(ar), np.zeros_like(ar)], axis=1)
-        e_el = np.stack([-lat * np.sin(ar) * np.sin(er), np.cos(ar) * np.sin(er), np.cos(er)], axis=1)
-        da = np.degrees((d * e_alpha).sum(axis=1) / (r * np.maximum(np.cos(er), 1e-6)))
-        de = np.degrees((d * e_el).sum(axis=1) / r)
-        dr = (d * p).sum(axis=1) / r
-        # into the opening (toward the margin); where the skin runs across the way to the
-        # margin (at the corners, a rim the brow pulled aside) the chord takes over, so
-        # neighbouring columns do not fold over each other
-        span = np.hypot(a1 - a0, e1 - e0)  # degrees, rim to edge
-        chord = np.stack([a1 - a0, e1 - e0], axis=1) / np.maximum(span, 1e-9)[:, None]
-        step = np.maximum(np.hypot(da, de), 1e-9)
-        skin = np.stack([da, de], axis=1) / step[:, None]
-        agree = (skin * chord).sum(axis=1)
-        flip = np.where(agree < 0, -1.0, 1.0)
-        skin, dr, agree = skin * flip[:, None], dr * flip / step, np.abs(agree)
-        w = np.clip((agree - 0.5) / 0.4, 0.0, 1.0)[:, None]
-        start = w * skin + (1 - w) * chord
-        start /= np.maximum(np.linalg.norm(start, axis=1, keepdims=True), 1e-9)
-        k = FRONT_TANGENT * span
-        t = np.linspace(0.0, 1.0, FRONT_ROWS + 1)[:, None]
-        h00, h10 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t
-        h01, h11 = -2 * t**3 + 3 * t**2, t**3 - t**2
-        fa = h00 * a0 + h10 * k * start[:, 0] + h01 * a1 + h11 * k * inward[:, 0]
-        fe = h00 * e0 + h10 * k * start[:, 1] + h01 * e1 + h11 * k * inward[:, 1]
-        # the skin's slope toward the globe where it leads; none where the chord does;
-        # arriving along the globe: no radial slope
-        fr = h00 * r0 + h10 * k * dr * w[:, 0] + h01 * r1
-        return fa, fe, fr
+        rhat = p / r0[:, None]
+        chord = from_globe(a1, e1, r0, self.centre, self.lateral) - A
+        d *= np.where((d * chord).sum(axis=1) < 0, -1.0, 1.0)[:, None]
+        d /= np.maximum(np.sqrt((d * d).sum(axis=1)), 1e-12)[:, None]
+        radial = (d * rhat).sum(axis=1)
+        tangential = np.sqrt(np.maximum(1.0 - radial * radial, 0.0))
+        slope = radial / np.maximum(tangential, 0.2)  # depth per unit across
+        span = np.sqrt((chord * chord).sum(axis=1))  # mask units across
+        h00, h10, h01 = f["hermite"]
+        return h00 * r0 + h10 * (FRONT_TANGENT * span * slope) + h01 * r1
 
-    def _normals(self, P: np.ndarray) -> np.ndarray:
+    def _normals(self, P: np.ndarray, f: dict) -> np.ndarray:
         """Unit normals of the sheet (rows, K, 3), out of the lid's front (away from the
         globe there; the back, folded under, faces the globe)."""
-        dk = np.roll(P, -1, axis=1) - np.roll(P, 1, axis=1)
+        dk = P[:, f["next"]] - P[:, f["prev"]]
         dj = np.empty_like(P)
         dj[1:-1] = P[2:] - P[:-2]
         dj[0], dj[-1] = P[1] - P[0], P[-1] - P[-2]
-        n = np.cross(dk, dj)
-        # orient: the front's middle row faces away from the globe
-        mid = FRONT_ROWS // 2
-        if ((n[mid] * (P[mid] - self.centre)).sum() < 0):
-            n = -n
-        length = np.linalg.norm(n, axis=-1, keepdims=True)
-        radial = (P - self.centre) / np.linalg.norm(P - self.centre, axis=-1, keepdims=True)
-        return np.where(length > 1e-12, n / np.maximum(length, 1e-12), radial)
+        n = _cross(dk, dj) * f["orient"]
+        length = np.sqrt((n * n).sum(axis=-1, keepdims=True))
+        ok = length > 1e-12
+        if ok.all():
+            return n / length
+        radial = P - self.centre
+        radial /= np.sqrt((radial * radial).sum(axis=-1, keepdims=True))
+        return np.where(ok, n / np.maximum(length, 1e-12), radial)
 
     @staticmethod
     def _faces(quads: np.ndarray, P: np.ndarray, N: np.ndarray) -> np.ndarray:
