@@ -18,6 +18,10 @@ Defaults (``docs/timing.md`` gives the sources): a posed expression rises over
 0.1 s, holds 0.05 s and reopens over 0.15 s (300 ms in all); a blink lasts
 :data:`BLINK_SECONDS` 100-400 ms, and a longer closure is FACS' AU43, not a blink.
 
+A :class:`LookEvent` turns the eyes to a point and back over the same envelope; it
+compiles to the gaze AUs 61-64, each eye on its own (:func:`expand_looks`), so a near
+point makes the eyes converge.
+
 Notes
 -----
 ==================  ============================================
@@ -36,7 +40,7 @@ frame               integer, 0 .. round(duration * fps)
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -44,8 +48,9 @@ import numpy as np
 from .errors import InputError
 from .motion import Script, cosine_length, script_from_keyframes
 
-__all__ = ["AUEvent", "EventTimeline", "Phases", "POSED", "BLINK", "BLINK_AU", "BLINK_SECONDS", "event_frames",
-           "timeline_frames", "event_keys", "zipper_tracks", "compile_timeline", "pose_events"]
+__all__ = ["AUEvent", "LookEvent", "EventTimeline", "Phases", "POSED", "BLINK", "BLINK_AU", "BLINK_SECONDS", "LOOK",
+           "event_frames", "timeline_frames", "event_keys", "zipper_tracks", "compile_timeline", "expand_looks",
+           "pose_events"]
 
 
 @dataclass(frozen=True)
@@ -67,6 +72,10 @@ BLINK = Phases(onset=0.1, apex=0.05, offset=0.15)
 BLINK_AU = "AU45"
 #: A blink lasts 100-400 ms (Schiffman 2001); FACS codes a longer closure as AU43.
 BLINK_SECONDS = (0.1, 0.4)
+#: A look: the eyes jump to the point in a saccade (a 20-degree saccade takes about 65 ms:
+#: duration ~ 2.2 ms a degree + 21 ms, Bahill, Clark & Stark 1975), hold it a second and
+#: jump back.
+LOOK = Phases(onset=0.07, apex=1.0, offset=0.07)
 # Times closer than this (seconds) are the same time (text rounding of durations).
 TIME_ATOL = 1e-9
 
@@ -121,32 +130,68 @@ class AUEvent:
 
 
 @dataclass(frozen=True)
+class LookEvent:
+    """The eyes turn to look at a point, hold it, and turn back (to straight ahead).
+
+    Attributes
+    ----------
+    at : (3,) tuple of float
+        The point, mask units, in front of the face.
+    start, apex_start, apex_end, end : float
+        Seconds, as :class:`AUEvent`'s: turning over the onset, looking through the apex.
+    line : int or None
+        The line of the file that gave it (error messages), not compared.
+    """
+
+    at: tuple
+    start: float
+    apex_start: float
+    apex_end: float
+    end: float
+    line: int | None = field(default=None, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "at", tuple(float(x) for x in self.at))
+        if len(self.at) != 3 or not all(np.isfinite(self.at)):
+            raise InputError(f"look: at must be 3 finite numbers (x y z, mask units), got {self.at!r}", None, self.line)
+        AUEvent("look", "both", 1.0, self.start, self.apex_start, self.apex_end, self.end, self.line)  # the times' checks
+
+    @property
+    def seconds(self) -> float:
+        return self.end - self.start
+
+
+@dataclass(frozen=True)
 class EventTimeline:
-    """A frame rate, events and (optionally) a duration in seconds (default: the last end)."""
+    """A frame rate, events, looks and (optionally) a duration in seconds (default: the
+    last end)."""
 
     fps: float
     events: tuple
     duration: float | None = None
     source: Path | None = field(default=None, compare=False)
+    looks: tuple = ()
 
     def __post_init__(self):
         object.__setattr__(self, "events", tuple(self.events))
+        object.__setattr__(self, "looks", tuple(self.looks))
         if not (np.isfinite(self.fps) and 0 < self.fps <= 1000):
             raise InputError(f"fps must be in (0, 1000], got {self.fps!r}", self.source)
-        last = max((e.end for e in self.events), default=0.0)
+        last = max((e.end for e in (*self.events, *self.looks)), default=0.0)
         if self.duration is not None:
             if not (np.isfinite(self.duration) and self.duration > 0):
                 raise InputError(f"duration must be a positive number of seconds, got {self.duration!r}", self.source)
-            for e in self.events:
+            for e in (*self.events, *self.looks):
                 if e.end > self.duration + TIME_ATOL:
-                    raise InputError(f"{e.au} ends at {e.end:g} s, after the timeline's duration {self.duration:g} s",
+                    what = e.au if isinstance(e, AUEvent) else "a look"
+                    raise InputError(f"{what} ends at {e.end:g} s, after the timeline's duration {self.duration:g} s",
                                      self.source, e.line)
         elif last <= 0:
             raise InputError("a timeline needs events or a duration", self.source)
 
     @property
     def seconds(self) -> float:
-        return self.duration if self.duration is not None else max(e.end for e in self.events)
+        return self.duration if self.duration is not None else max(e.end for e in (*self.events, *self.looks))
 
 
 def _frame(t: float, fps: float) -> int:
@@ -165,7 +210,7 @@ def event_frames(event: AUEvent, fps: float) -> tuple[int, int, int, int]:
 def timeline_frames(timeline: EventTimeline) -> int:
     """Frames of the sequence, frame 0 included: ``round(seconds * fps) + 1`` (or more, for
     a last offset that rounding stretched)."""
-    last = max((event_frames(e, timeline.fps)[3] for e in timeline.events), default=0)
+    last = max((event_frames(e, timeline.fps)[3] for e in (*timeline.events, *timeline.looks)), default=0)
     return max(_frame(timeline.seconds, timeline.fps), last) + 1
 
 
@@ -196,6 +241,7 @@ def zipper_tracks(timeline: EventTimeline, rig) -> dict:
     mirrored cosine over the offset, rest after. InputError where two events of one
     zipper overlap.
     """
+    timeline = expand_looks(timeline, rig)
     n = timeline_frames(timeline)
     tracks: dict = {}
     taken: dict = {}
@@ -219,6 +265,34 @@ def zipper_tracks(timeline: EventTimeline, rig) -> dict:
     return tracks
 
 
+def expand_looks(timeline: EventTimeline, rig) -> EventTimeline:
+    """The timeline with every look as gaze AU events: for each eye the AU61 or AU62 (and
+    AU63 or AU64) event that turns it to the point (:func:`facerender.face.parts.eyerig.gaze_terms`),
+    at the look's envelope. A timeline without looks comes back as it is.
+
+    Raises
+    ------
+    InputError
+        At the look's line: a point not in front of the eyes, further aside than the gaze
+        AUs reach, or a rig without them.
+    """
+    if not timeline.looks:
+        return timeline
+    from .face.parts.eyerig import gaze_terms
+
+    events = list(timeline.events)
+    for look in timeline.looks:
+        try:
+            terms = gaze_terms(rig, look.at)
+        except ValueError as exc:
+            raise InputError(str(exc), timeline.source, look.line) from None
+        for name, side, fraction, _ in terms:
+            if fraction > 0:
+                events.append(AUEvent(name, "LR"[side], fraction, look.start, look.apex_start, look.apex_end, look.end,
+                                      line=look.line))
+    return replace(timeline, events=tuple(events), looks=())
+
+
 def compile_timeline(timeline: EventTimeline, rig) -> Script:
     """The thesis script whose frames are :func:`zipper_tracks`' (to 1e-12 mask units).
 
@@ -231,8 +305,10 @@ def compile_timeline(timeline: EventTimeline, rig) -> Script:
     ------
     InputError
         An AU the rig lacks (naming the rig's AUs), a side it cannot move alone, two
-        events of one zipper overlapping, a blink (AU45) outside 100-400 ms.
+        events of one zipper overlapping, a blink (AU45) outside 100-400 ms, a look the
+        eyes cannot make (:func:`expand_looks`).
     """
+    timeline = expand_looks(timeline, rig)
     for e in timeline.events:
         if e.au == BLINK_AU and not (BLINK_SECONDS[0] - TIME_ATOL <= e.seconds <= BLINK_SECONDS[1] + TIME_ATOL):
             raise InputError(f"AU45 (blink) lasts {e.seconds * 1000:.0f} ms; a blink lasts "

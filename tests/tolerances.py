@@ -88,3 +88,5 @@ LID_STILL_DEG = 0.5
 # With the brows raised (1+2) the opening's inner corner rides up the globe and a few
 # lid triangles there fold: at most this share (measured 3 of 1,500 at density 3000).
 LID_FOLD_MAX_SHARE = 0.01
+# Gaze angles against their wanted values (degrees; float arithmetic on a few numbers).
+GAZE_ATOL_DEG = 1e-6

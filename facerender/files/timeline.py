@@ -22,7 +22,15 @@
     # ... or durations: onset, apex, offset (each missing one from [defaults], or the
     # literature's for a posed expression, facerender.timing.POSED, or a blink, BLINK)
 
-Every value is checked where it is read; a bad one stops with ``FILE:LINE: ...``.
+    [[look]]                  # the eyes turn to a point, hold it and turn back
+    at = [0.5, -3.0, 0.2]     # mask units (x the face's left, y toward the camera < 0, z up)
+    start = 1.0
+    # the envelope or the durations, as an event's (default facerender.timing.LOOK: a
+    # saccade each way, a second's hold)
+
+Every value is checked where it is read; a bad one stops with ``FILE:LINE: ...``. (A
+look the eyes cannot make, aside further than the gaze AUs reach, is refused when the
+timeline is compiled for a rig.)
 """
 
 from __future__ import annotations
@@ -30,12 +38,13 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import InputError
-from ..timing import BLINK, BLINK_AU, POSED, AUEvent, EventTimeline, Phases
+from ..timing import BLINK, BLINK_AU, LOOK, POSED, AUEvent, EventTimeline, LookEvent, Phases
 from .tomlfile import TomlFile
 
 __all__ = ["read_timeline", "parse_au_name", "parse_intensity"]
 
-_TOP = {"fps", "duration", "defaults", "event"}
+_TOP = {"fps", "duration", "defaults", "event", "look"}
+_LOOK = {"at", "start", "apex_start", "apex_end", "end", "onset", "apex", "offset"}
 _EVENT = {"au", "side", "intensity", "start", "apex_start", "apex_end", "end", "onset", "apex", "offset"}
 _PHASES = ("onset", "apex", "offset")
 _ENVELOPE = ("apex_start", "apex_end", "end")
@@ -111,28 +120,44 @@ def read_timeline(path: str | Path) -> EventTimeline:
             raise f.error(f"intensity: expected a letter A-E or a fraction of zipmax in (0, 1], "
                           f"got {table['intensity']!r}", f.key_line("intensity", line))
         start = f.number(table, "start", line, 0, 1e6)
-        has_env = [k for k in _ENVELOPE if k in table]
-        has_dur = [k for k in _PHASES if k in table]
-        if has_env and has_dur:
-            raise f.error(f"{au}: give either the envelope (apex_start, apex_end, end) or the durations "
-                          f"(onset, apex, offset), not both ({has_env[0]} and {has_dur[0]})", line)
-        if has_env:
-            if len(has_env) < 3:
-                missing = [k for k in _ENVELOPE if k not in table]
-                raise f.error(f"{au}: the envelope needs apex_start, apex_end and end; missing {', '.join(missing)}",
-                              line)
-            t1, t2, t3 = (f.number(table, k, line, 0, 1e6) for k in _ENVELOPE)
-        else:
-            base = BLINK if au == BLINK_AU else POSED
-            d = Phases(*(f.number(table, k, line, 0, 60, open_lo=(k != "apex"),
-                                  default=given.get(k, getattr(base, k))) for k in _PHASES))
-            t1 = start + d.onset
-            t2 = t1 + d.apex
-            t3 = t2 + d.offset
+        t1, t2, t3 = _envelope(f, table, line, au, start, BLINK if au == BLINK_AU else POSED, given)
         try:
             events.append(AUEvent(au, side, intensity, start, t1, t2, t3, line=line))
         except InputError as exc:  # AUEvent's own checks: phases out of order
             raise f.error(exc.message, line) from None
-    if not events and duration is None:
+    raw = data.get("look", [])
+    if not isinstance(raw, list):
+        raise f.error("look: expected [[look]] tables", f.table_line("look"))
+    looks = []
+    for i, table in enumerate(raw):
+        line = f.table_line("look", i)
+        f.check_keys(table, _LOOK, "[[look]]", line)
+        at = f.vector(table, "at", line)
+        start = f.number(table, "start", line, 0, 1e6)
+        t1, t2, t3 = _envelope(f, table, line, "look", start, LOOK, {})
+        try:
+            looks.append(LookEvent(at, start, t1, t2, t3, line=line))
+        except InputError as exc:
+            raise f.error(exc.message, line) from None
+    if not events and not looks and duration is None:
         raise f.error("no events; expected [[event]] tables (or a duration for a still sequence)")
-    return EventTimeline(fps, tuple(events), duration, f.path)
+    return EventTimeline(fps, tuple(events), duration, f.path, tuple(looks))
+
+
+def _envelope(f: TomlFile, table: dict, line, what: str, start: float, base: Phases, given: dict) -> tuple:
+    """(apex_start, apex_end, end) of an event or a look: its envelope, or its durations
+    (a missing one from ``given``, the [defaults], else ``base``)."""
+    has_env = [k for k in _ENVELOPE if k in table]
+    has_dur = [k for k in _PHASES if k in table]
+    if has_env and has_dur:
+        raise f.error(f"{what}: give either the envelope (apex_start, apex_end, end) or the durations "
+                      f"(onset, apex, offset), not both ({has_env[0]} and {has_dur[0]})", line)
+    if has_env:
+        if len(has_env) < 3:
+            missing = [k for k in _ENVELOPE if k not in table]
+            raise f.error(f"{what}: the envelope needs apex_start, apex_end and end; missing {', '.join(missing)}",
+                          line)
+        return tuple(f.number(table, k, line, 0, 1e6) for k in _ENVELOPE)
+    d = Phases(*(f.number(table, k, line, 0, 60, open_lo=(k != "apex"), default=given.get(k, getattr(base, k)))
+                 for k in _PHASES))
+    return start + d.onset, start + d.onset + d.apex, start + d.onset + d.apex + d.offset

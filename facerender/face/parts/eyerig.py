@@ -39,7 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["LidAction", "GazeAction", "LID_ACTIONS", "GAZE_ACTIONS", "EyeDrive", "LidState", "eye_side"]
+__all__ = ["LidAction", "GazeAction", "LID_ACTIONS", "GAZE_ACTIONS", "EyeDrive", "LidState", "eye_side",
+           "gaze_direction", "look_angles", "gaze_terms"]
 
 
 @dataclass(frozen=True)
@@ -173,3 +174,54 @@ def gaze_direction(yaw: float, pitch: float) -> tuple[np.ndarray, np.ndarray]:
     forward = np.array([np.sin(y) * np.cos(p), -np.cos(y) * np.cos(p), np.sin(p)])
     up = np.array([-np.sin(y) * np.sin(p), np.cos(y) * np.sin(p), np.cos(p)])
     return forward + 0.0, up + 0.0
+
+
+def look_angles(centre, target) -> tuple[float, float]:
+    """(yaw, pitch) in degrees that turn a globe at ``centre`` to look at ``target`` (both
+    (3,), mask units): :func:`gaze_direction` of them points from the one to the other.
+
+    >>> [round(a, 9) for a in look_angles((0.0, 0.0, 0.0), (1.0, -1.0, 0.0))]
+    [45.0, 0.0]
+    """
+    v = np.asarray(target, np.float64) - np.asarray(centre, np.float64)
+    return float(np.degrees(np.arctan2(v[0], -v[1]))), float(np.degrees(np.arctan2(v[2], np.hypot(v[0], v[1]))))
+
+
+def gaze_terms(rig, target) -> list:
+    """The gaze zippers that turn each of ``rig``'s globes to ``target``: a list of
+    ``(au_name, side, fraction of zipmax, degrees wanted)``, one term per eye and axis
+    that turns (61 or 62 for yaw, 63 or 64 for pitch). Each eye turns on its own, so a
+    near target makes the eyes converge.
+
+    Raises
+    ------
+    ValueError
+        The target is not in front of the eyes, the rig has no gaze AU for a direction,
+        or an eye would turn further than its AU reaches (the message says which).
+    """
+    names = set(rig.au_names())
+    out = []
+    for globe in rig.mask.eyes:
+        side = eye_side(globe.name)
+        if target[1] >= globe.center[1] - globe.radius:
+            raise ValueError(f"the look target {tuple(float(x) for x in target)} is not in front of {globe.name} "
+                             f"(its y must be below {globe.center[1] - globe.radius:.3g})")
+        for axis, angle in zip(("yaw", "pitch"), look_angles(globe.center, target)):
+            if abs(angle) < 1e-12:
+                continue
+            choices = [(n, getattr(a, axis)) for n, a in GAZE_ACTIONS.items()
+                       if n in names and getattr(a, axis) * angle > 0]
+            if not choices:
+                raise ValueError(f"looking there turns {globe.name} {'left' if axis == 'yaw' and angle > 0 else ''}"
+                                 f"{'right' if axis == 'yaw' and angle < 0 else ''}"
+                                 f"{'up' if axis == 'pitch' and angle > 0 else ''}"
+                                 f"{'down' if axis == 'pitch' and angle < 0 else ''}, and the rig has no gaze AU "
+                                 "for that (AU61-64)")
+            name, reach = choices[0]
+            fraction = angle / reach
+            if fraction > 1.0 + 1e-12:
+                raise ValueError(f"looking there turns {globe.name} {abs(angle):.1f} degrees "
+                                 f"{'sideways' if axis == 'yaw' else 'up or down'}; {name} reaches {abs(reach):g}")
+            au = next(a for a in rig.action_units if a.name == name)
+            out.append((name, side if len(au.zippers) > 1 else 0, min(fraction, 1.0), angle))
+    return out
