@@ -38,7 +38,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import InputError
-from ..timing import BLINK, BLINK_AU, LOOK, POSED, AUEvent, EventTimeline, LookEvent, Phases
+from ..limits import MAX_FPS, MAX_FRAMES
+from ..timing import BLINK, BLINK_AU, LOOK, POSED, AUEvent, EventTimeline, LookEvent, Phases, timeline_frames
+from .tokens import number_text
 from .tomlfile import TomlFile
 
 __all__ = ["read_timeline", "parse_au_name", "parse_intensity"]
@@ -93,7 +95,7 @@ def read_timeline(path: str | Path) -> EventTimeline:
     f = TomlFile(path, "timeline")
     data = f.data
     f.check_keys(data, _TOP, "timeline", None)
-    fps = f.number(data, "fps", None, 0, 1000, open_lo=True)
+    fps = f.number(data, "fps", None, 0, MAX_FPS, open_lo=True)
     duration = f.number(data, "duration", None, 0, 1e6, open_lo=True) if "duration" in data else None
     dtable = data.get("defaults", {})
     dline = f.table_line("defaults")
@@ -141,7 +143,15 @@ def read_timeline(path: str | Path) -> EventTimeline:
             raise f.error(exc.message, line) from None
     if not events and not looks and duration is None:
         raise f.error("no events; expected [[event]] tables (or a duration for a still sequence)")
-    return EventTimeline(fps, tuple(events), duration, f.path, tuple(looks))
+    timeline = EventTimeline(fps, tuple(events), duration, f.path, tuple(looks))
+    frames = timeline_frames(timeline)
+    if frames > MAX_FRAMES:
+        last = max((*events, *looks), key=lambda e: e.end, default=None)
+        line = f.key_line("duration") if duration is not None and (last is None or duration >= last.end) else (
+            last.line if last is not None else None)
+        raise f.error(f"the timeline lasts {frames} frames at {number_text(fps)} fps; a script has at most "
+                      f"{MAX_FRAMES} (facerender.limits.MAX_FRAMES)", line or f.key_line("fps"))
+    return timeline
 
 
 def _envelope(f: TomlFile, table: dict, line, what: str, start: float, base: Phases, given: dict) -> tuple:
@@ -161,3 +171,4 @@ def _envelope(f: TomlFile, table: dict, line, what: str, start: float, base: Pha
     d = Phases(*(f.number(table, k, line, 0, 60, open_lo=(k != "apex"), default=given.get(k, getattr(base, k)))
                  for k in _PHASES))
     return start + d.onset, start + d.onset + d.apex, start + d.onset + d.apex + d.offset
+
