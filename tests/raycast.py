@@ -1,5 +1,5 @@
 """Plain numpy geometry for the parts' tests: rays against triangles and spheres (what a
-camera sees), and the distance from a point to triangles (how close a sheet comes).
+camera sees).
 
 Independent of the renderer on purpose: the tests check the geometry the parts make, and
 that Mitsuba draws it is the render tests' business.
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["first_triangle_hit", "sphere_hit", "point_triangle_distance", "triangles_near", "triangles_in_cone"]
+__all__ = ["first_triangle_hit", "sphere_hit", "triangles_near", "triangles_in_cone"]
 
 
 def first_triangle_hit(origins: np.ndarray, directions: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
@@ -49,34 +49,6 @@ def sphere_hit(origins: np.ndarray, directions: np.ndarray, centre: np.ndarray, 
     disc = b * b - c
     t = -b - np.sqrt(np.maximum(disc, 0.0))
     return np.where((disc >= 0) & (t > 0), t, np.inf)
-
-
-def point_triangle_distance(point: np.ndarray, vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """(F,) the exact distance from ``point`` (3,) to each triangle (Ericson, Real-Time
-    Collision Detection 5.1.5: the closest point by Voronoi region)."""
-    a, b, c = (np.asarray(vertices, np.float64)[np.asarray(faces)[:, i]] for i in range(3))
-    p = np.asarray(point, np.float64)[None]
-    ab, ac, ap = b - a, c - a, p - a
-    d1, d2 = (ab * ap).sum(1), (ac * ap).sum(1)
-    bp = p - b
-    d3, d4 = (ab * bp).sum(1), (ac * bp).sum(1)
-    cp = p - c
-    d5, d6 = (ab * cp).sum(1), (ac * cp).sum(1)
-    va, vb, vc = d3 * d6 - d5 * d4, d5 * d2 - d1 * d6, d1 * d4 - d3 * d2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        denom = va + vb + vc
-        v = np.where(denom != 0, vb / denom, 0.0)
-        w = np.where(denom != 0, vc / denom, 0.0)
-        q = a + ab * v[:, None] + ac * w[:, None]  # interior
-        # edges
-        t_ab = np.clip(np.where((ab * ab).sum(1) > 0, d1 / (ab * ab).sum(1), 0.0), 0, 1)
-        t_ac = np.clip(np.where((ac * ac).sum(1) > 0, d2 / (ac * ac).sum(1), 0.0), 0, 1)
-        bc = c - b
-        t_bc = np.clip(np.where((bc * bc).sum(1) > 0, (bc * bp).sum(1) / (bc * bc).sum(1), 0.0), 0, 1)
-    cands = [q, a + ab * t_ab[:, None], a + ac * t_ac[:, None], b + bc * t_bc[:, None]]
-    inside = (va >= 0) & (vb >= 0) & (vc >= 0) & (denom > 0)
-    dist = np.min([np.linalg.norm(x - p, axis=1) for x in cands[1:]], axis=0)
-    return np.where(inside, np.minimum(np.linalg.norm(q - p, axis=1), dist), dist)
 
 
 def triangles_near(vertices: np.ndarray, faces: np.ndarray, centre: np.ndarray, reach: float) -> np.ndarray:

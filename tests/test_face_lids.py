@@ -12,7 +12,8 @@ from facerender.face.parts.eyerig import GAZE_ACTIONS, LID_ACTIONS, EyeDrive, Li
 from facerender.face.parts.lids import CLEARANCE, EDGE_ROWS, FRONT_ROWS, LidPart, to_globe
 from facerender.files.rig import load_rig
 from facerender.muscles.facs import INTENSITY
-from raycast import first_triangle_hit, point_triangle_distance, sphere_hit, triangles_in_cone, triangles_near
+from facerender.face.geometry import point_triangle_distance
+from raycast import first_triangle_hit, sphere_hit, triangles_in_cone, triangles_near
 from tolerances import IRIS_VISIBLE_MIN, LID_FOLD_MAX_SHARE, LID_STILL_DEG, SEAM_ATOL
 
 DENSITY = 3000

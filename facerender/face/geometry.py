@@ -25,7 +25,7 @@ import numpy as np
 
 from ..limits import MAX_GEOMETRY, check_finite
 
-__all__ = ["MeshShape", "SphereShape", "CardShape", "bounds_of", "check_part"]
+__all__ = ["MeshShape", "SphereShape", "CardShape", "bounds_of", "check_part", "point_triangle_distance"]
 
 #: The geometry a shape may carry, and whether it is bounded by MAX_GEOMETRY (positions,
 #: sizes) or only finite (directions). A new kind's fields go here.
@@ -163,3 +163,39 @@ def check_part(shape, what: str, path=None, line=None) -> None:
         value = getattr(shape, name, None)
         if value is not None:
             check_finite(value, f"{what}: {name}", path, line, bound=MAX_GEOMETRY if bounded else None)
+
+
+def point_triangle_distance(point: np.ndarray, vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(F,) float64: the exact distance from ``point`` (3,) to each triangle of a mesh
+    (``vertices (V, 3)``, ``faces (F, 3)``): the nearer of the projection into the
+    triangle, where it falls inside, and the nearest point of its three edges (Ericson,
+    Real-Time Collision Detection 5.1.5). How close a part comes to another (the lids to
+    a globe) is its least value.
+
+    >>> tri = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> point_triangle_distance([0.25, 0.25, 2.0], tri, np.array([[0, 1, 2]])).tolist()
+    [2.0]
+    """
+    a, b, c = (np.asarray(vertices, np.float64)[np.asarray(faces)[:, i]] for i in range(3))
+    p = np.asarray(point, np.float64)[None]
+    ab, ac, ap = b - a, c - a, p - a
+    d1, d2 = (ab * ap).sum(1), (ac * ap).sum(1)
+    bp = p - b
+    d3, d4 = (ab * bp).sum(1), (ac * bp).sum(1)
+    cp = p - c
+    d5, d6 = (ab * cp).sum(1), (ac * cp).sum(1)
+    va, vb, vc = d3 * d6 - d5 * d4, d5 * d2 - d1 * d6, d1 * d4 - d3 * d2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        denom = va + vb + vc
+        v = np.where(denom != 0, vb / denom, 0.0)
+        w = np.where(denom != 0, vc / denom, 0.0)
+        q = a + ab * v[:, None] + ac * w[:, None]  # interior
+        # edges
+        t_ab = np.clip(np.where((ab * ab).sum(1) > 0, d1 / (ab * ab).sum(1), 0.0), 0, 1)
+        t_ac = np.clip(np.where((ac * ac).sum(1) > 0, d2 / (ac * ac).sum(1), 0.0), 0, 1)
+        bc = c - b
+        t_bc = np.clip(np.where((bc * bc).sum(1) > 0, (bc * bp).sum(1) / (bc * bc).sum(1), 0.0), 0, 1)
+    cands = [q, a + ab * t_ab[:, None], a + ac * t_ac[:, None], b + bc * t_bc[:, None]]
+    inside = (va >= 0) & (vb >= 0) & (vc >= 0) & (denom > 0)
+    dist = np.min([np.linalg.norm(x - p, axis=1) for x in cands[1:]], axis=0)
+    return np.where(inside, np.minimum(np.linalg.norm(q - p, axis=1), dist), dist)
