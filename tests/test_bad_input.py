@@ -17,6 +17,7 @@ import time
 import numpy as np
 import pytest
 
+from facerender.files.rig import load_rig
 from facerender.cli import main as cli_main
 from facerender.paths import data_dir
 
@@ -196,7 +197,8 @@ class TestScripts:
         scr = data / "scripts" / "sup.scr"
         scr.write_text(f"1\n2 1\n0 {token} 0 0.1\n")
         rc, said = run(capsys, "validate", scr)
-        assert rc == 2 and said.endswith(f"{scr}:3: unknown AU '{token}' in script; the rig has AU1, AU2, AU4, AU12")
+        aus = ", ".join(load_rig().au_names())
+        assert rc == 2 and said.endswith(f"{scr}:3: unknown AU '{token}' in script; the rig has {aus}")
 
     def test_unicode_digit_in_au_head(self, data, capsys):
         au = data / "rig" / "au12" / "au12.au"

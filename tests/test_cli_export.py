@@ -71,7 +71,7 @@ class TestExportUsd:
     def test_blendshapes_carry_the_zipper_names(self, demo_usd, rig):
         from pxr import UsdSkel
 
-        labels = [rig.zipper(k).label for k in rig.zipper_keys()]
+        labels = skin_labels(rig)
         stage = usd_stage(demo_usd)  # the stage must outlive its prims
         mesh = stage.GetPrimAtPath("/Face/skin")
         assert list(UsdSkel.BindingAPI(mesh).GetBlendShapesAttr().Get()) == labels
@@ -100,6 +100,15 @@ class TestExportUsd:
             assert np.abs(usd_points(stage, name) - positions).max() < EXPORT_ROUNDTRIP_ATOL
 
 
+def skin_labels(rig) -> list:
+    """The labels of the zippers that move the skin (some muscle with a mobility; the gaze
+    AUs 61 and 62 turn the globes and move no skin), in the rig's order."""
+    def moves(z):
+        return any(m.mobility != 0 for a in z.affectors if a.lmax > a.lmin for m in a.muscles)
+
+    return [rig.zipper(k).label for k in rig.zipper_keys() if moves(rig.zipper(k))]
+
+
 class TestExportGltf:
     def test_passes_the_khronos_validator(self, demo_glb):
         try:
@@ -110,8 +119,7 @@ class TestExportGltf:
 
     def test_keeps_target_names(self, demo_glb, rig):
         names = Gltf(demo_glb).mesh("skin").extras["targetNames"]
-        for key in rig.zipper_keys():
-            label = rig.zipper(key).label
+        for label in skin_labels(rig):
             assert [label] + [f"{label}_{c}" for c in "ABCD"] == names[names.index(label):names.index(label) + 5]
         assert "mouthSmileLeft" in names and "browInnerUp" in names  # --arkit
 

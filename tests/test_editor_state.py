@@ -64,6 +64,7 @@ class TestZipperBoard:
         zb = ZipperBoard(rig)
         cam = SphereCamera(rho=3.0, theta=theta, phi=phi, target=(0, 0, -0.2))
         for key in zb.keys():
+            zb.reset()  # a symmetric AU's partner moved with the previous side
             z = 0.6 * zb.zipmax(key)
             changed = zb.drag(key, *ray_through(rig.marker(key, z), cam))
             assert changed[key] == pytest.approx(z, abs=RAY_ATOL)

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from facerender.files.rig import load_rig
 from facerender.cli import main
 from facerender.render.exr import read_exr
 from facerender.stimuli.run import render_design
@@ -26,7 +27,9 @@ DESIGN = """
     sides = ["L", "R"]
     views = ["front", "left"]
     """
-COLUMNS = ["file", "exr", "sidecar", "kind", "expression", "facs", "AU1", "AU2", "AU4", "AU12", "side", "intensity",
+# one column an AU of the rig, in FACS number order
+COLUMNS = ["file", "exr", "sidecar", "kind", "expression", "facs",
+           *sorted(load_rig().au_names(), key=lambda n: int(n[2:])), "side", "intensity",
            "view", "yaw", "scene", "identity", "seed", "settings_hash", "frames"]
 
 

@@ -75,7 +75,7 @@ def cell_row(cell: Cell, pose: dict, rig, seed: int, settings_hash: str, frames:
     row.update(side=cell.side, intensity=cell.intensity, view=cell.view.label, yaw=cell.view.yaw,
                scene=Path(cell.scene).stem, identity=cell.identity.name, seed=int(seed),
                settings_hash=settings_hash, frames=int(frames))
-    return row
+    return {k: row[k] for k in columns(rig)}  # the CSV's order: the AUs by FACS number
 
 
 def write_sidecar(out: Path, cell: Cell, row: dict, extra: dict) -> Path:

@@ -129,7 +129,7 @@ class EyeDrive:
     def from_rig(cls, rig, side: int) -> "EyeDrive":
         """The lid and gaze AUs ``rig`` has, for the eye on ``side`` (0 left, 1 right)."""
         lids, gaze = [], []
-        for au in rig.action_units if rig is not None else ():
+        for au in getattr(rig, "action_units", ()):
             key = (au.name, side if len(au.zippers) > 1 else 0)
             if au.name in LID_ACTIONS:
                 lids.append((key, float(au.zipmax), LID_ACTIONS[au.name]))
