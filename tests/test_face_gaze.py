@@ -144,3 +144,31 @@ def test_the_lids_follow_the_globe(face, rig):
         return P[FRONT_ROWS + EDGE_ROWS // 2, part._topology[1]["upper"], 2].max()
 
     assert upper_tip("63C") > upper_tip("63A") > upper_tip("neutral") > upper_tip("64A") > upper_tip("64C")
+
+
+@pytest.mark.slow
+def test_the_renderer_turns_the_globes_in_place(mitsuba_variant, face, rig):
+    """The loaded scene's globes turn with the pose (their transform set per frame, no
+    reload): the iris' dark centre moves in the image the way the gaze does."""
+    from facerender.camera import Camera, project
+    from facerender.render.renderer import FaceRenderer
+    from facerender.render.settings import RenderSettings
+
+    g = next(e for e in rig.mask.eyes if e.name == "eye_l")
+    cam = Camera(tuple(np.add(g.center, (0.0, -2.5, 0.0))), tuple(g.center), (0, 0, 1), 9.0)
+    r = FaceRenderer(face, RenderSettings(width=48, height=48, spp=4, scene="facs", adaptive=False), camera=cam)
+
+    def iris_centre(expr):
+        rgba = r.render_pose(face.pose(expr))[0]
+        dark = rgba[..., :3].mean(axis=-1) < 0.35 * np.median(rgba[..., :3].mean(axis=-1))
+        ys, xs = np.nonzero(dark)
+        return np.array([xs.mean(), ys.mean()])
+
+    rest = iris_centre("neutral")
+    for expr in ("61", "63"):
+        f = face.shape(expr)["eye_l"].forward
+        want = project(cam, np.asarray(g.center) + g.radius * np.asarray(f), (48, 48)) - project(
+            cam, np.asarray(g.center) - g.radius * np.array([0.0, 1.0, 0.0]), (48, 48))
+        moved = iris_centre(expr) - rest
+        assert np.dot(moved, want) > 0.5 * np.dot(want, want), (expr, moved, want)
+    assert np.abs(iris_centre("neutral") - rest).max() < 0.5  # and back, in the same scene
