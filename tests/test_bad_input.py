@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 from facerender.files.rig import load_rig
+
 from facerender.cli import main as cli_main
 from facerender.paths import data_dir
 
@@ -197,8 +198,8 @@ class TestScripts:
         scr = data / "scripts" / "sup.scr"
         scr.write_text(f"1\n2 1\n0 {token} 0 0.1\n")
         rc, said = run(capsys, "validate", scr)
-        aus = ", ".join(load_rig().au_names())
-        assert rc == 2 and said.endswith(f"{scr}:3: unknown AU '{token}' in script; the rig has {aus}")
+        names = ", ".join(load_rig().au_names())
+        assert rc == 2 and said.endswith(f"{scr}:3: unknown AU '{token}' in script; the rig has {names}")
 
     def test_unicode_digit_in_au_head(self, data, capsys):
         au = data / "rig" / "au12" / "au12.au"

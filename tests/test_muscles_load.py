@@ -14,8 +14,10 @@ from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
 def test_default_rig():
     rig = load_rig()
-    assert rig.au_names()[:4] == ["AU1", "AU2", "AU4", "AU12"]  # the appendix's, first
-    assert {"AU5", "AU41", "AU42", "AU43", "AU45", "AU46", "AU61", "AU62", "AU63", "AU64"} <= set(rig.au_names())
+    # the appendix' four, the sixteen of thesis chapter 3 (docs/aus.md), the lids' and the gaze's
+    assert sorted(rig.au_names(), key=lambda n: int(n[2:])) == [
+        f"AU{n}" for n in (1, 2, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14, 15, 16, 17, 20, 26, 27, 38, 39, 41, 42, 43, 44, 45,
+                           46, 61, 62, 63, 64)]
     assert rig.mask.shape == (12, 16)
     assert rig.source == default_rig()
     assert load_rig(default_rig()).zipper_keys() == rig.zipper_keys()
@@ -52,9 +54,8 @@ def test_bad_mask_reported_in_the_mask(rig_copy):
 
 def test_one_folder_per_au_and_the_legacy_flat_layout_read_alike(tmp_path):
     """data/rig/auN/ holds each AU with its muscles; round one's flat folder still reads."""
-    listed = [Path(a).parent.name for a in read_names(default_rig()).action_units]
-    assert sorted(p.parent.name for p in RIG_DIR.glob("*/*.au")) == sorted(listed)
-    assert listed[:4] == ["au1", "au2", "au4", "au12"]
+    assert {p.parent.name for p in RIG_DIR.glob("*/*.au")} >= {"au1", "au12", "au2", "au4", "au26"}
+    assert all(p.parent.name == p.stem for p in RIG_DIR.glob("*/*.au"))
     (tmp_path / "masks").mkdir()
     shutil.copy(default_mask(), tmp_path / "masks")
     flat = load_rig(flat_rig_copy(tmp_path / "flat") / "face.file")

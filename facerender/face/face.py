@@ -72,7 +72,7 @@ class FaceShape:
 def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
     eye the mask seats (turned by the rig's gaze AUs), the lids in each eye's opening
-    (moved by its lid AUs), and a dark card behind every other opening."""
+    (moved by its lid AUs), and a dark cup behind every other opening."""
     skin = SkinPart(rig.mask, density)
     holes = {h.name for h in rig.mask.holes}
     eyes = [EyePart.for_rig(g, rig) for g in rig.mask.eyes]
@@ -151,7 +151,8 @@ class Face:
         if pose is None or isinstance(pose, str):
             pose = self.pose(pose)
         with np.errstate(all="ignore"):  # overflow is caught below, by what it gives
-            frame = Frame(dict(pose), self.rig.control_points(pose), {})
+            joints = self.rig.joints(pose) if hasattr(self.rig, "joints") else {}
+            frame = Frame(dict(pose), self.rig.control_points(pose), {}, joints)
             self._check(pose, check_finite, frame.control_points, "the control points", bound=MAX_GEOMETRY)
             for part in self.parts:
                 frame.shapes[part.name] = part.shape(frame)
