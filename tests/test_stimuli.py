@@ -28,8 +28,8 @@ DESIGN = """
     sides = ["L", "R"]
     views = ["front", "left"]
     """
-#: The catalog's columns: one per AU of the rig, in its order (docs/stimuli.md).
-AU_COLUMNS = load_rig().au_names()
+#: The catalog's columns: one per AU of the rig, in FACS number order (docs/stimuli.md).
+AU_COLUMNS = sorted(load_rig().au_names(), key=lambda n: int(n[2:]))
 COLUMNS = ["file", "exr", "sidecar", "kind", "expression", "facs", *AU_COLUMNS, "side", "intensity",
            "view", "yaw", "scene", "identity", "seed", "settings_hash", "frames"]
 

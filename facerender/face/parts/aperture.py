@@ -24,10 +24,10 @@ elevation set each margin's height ``h``:
   line, where both meet (peak :data:`CLOSED`): at k = 1 both margins are that line;
 - the skin carries the lids: where the rim above the aperture comes down (a brow
   lowered by AU4: "possibly narrowing the eye opening", thesis 3.1) the upper margin
-  comes down as far, where the rim below rises (a cheek raised by AU6, or the mask's
-  outer brow pulling the outer corner up with AU2) the lower margin rises as far, both
-  fading to nothing at the canthi; and each margin stays :data:`RIM_GAP` degrees from
-  its rim. Where the two margins would cross they meet.
+  comes down, where the rim below rises (a cheek raised by AU6, or the mask's outer
+  brow pulling the outer corner up with AU2) the lower margin rises, each by
+  :data:`CARRY` of the rim's move, fading to nothing at the canthi; and each margin stays
+  :data:`RIM_GAP` degrees from its rim. Where the two margins would cross they meet.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Canthi", "bump", "margins", "UPPER_REST", "LOWER_REST", "CLOSED", "PEAK_UPPER", "PEAK_LOWER",
-           "FOLLOW_UPPER", "FOLLOW_LOWER", "RIM_GAP"]
+           "FOLLOW_UPPER", "FOLLOW_LOWER", "RIM_GAP", "CARRY"]
 
 #: The margins' heights at their peaks, degrees above the globe's centre: open at rest
 #: (the upper lid covers the top of the iris a little, the lower lid meets its bottom:
@@ -50,6 +50,8 @@ FOLLOW_UPPER = (1.0, 0.95)
 FOLLOW_LOWER = (0.15, 0.6)
 #: Degrees a margin keeps from the skin's rim beyond it.
 RIM_GAP = 3.0
+#: How much of the rim's push a margin takes (the lid between gives a little).
+CARRY = 0.6
 
 
 @dataclass(frozen=True)
@@ -106,8 +108,8 @@ def margins(s: np.ndarray, canthi: Canthi, state, elevation: float = 0.0, rims=N
     lower = (1.0 - state.close_lower) * (base + h_lo * bl) + state.close_lower * closed
     if rims is not None:
         rim_u, rim_l, rest_u, rest_l = rims
-        upper = upper + np.minimum(rim_u - rest_u, 0.0) * np.sqrt(bu)
-        lower = lower + np.maximum(rim_l - rest_l, 0.0) * bl
+        upper = upper + CARRY * np.minimum(rim_u - rest_u, 0.0) * np.sqrt(bu)
+        lower = lower + CARRY * np.maximum(rim_l - rest_l, 0.0) * bl
         upper = np.minimum(upper, np.maximum(rim_u - RIM_GAP * bu, base))
         lower = np.maximum(lower, np.minimum(rim_l + RIM_GAP * bl, base))
     meet = upper < lower

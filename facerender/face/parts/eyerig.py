@@ -64,7 +64,8 @@ _CLOSED = LidAction(close_upper=1.0, close_lower=1.0)
 
 #: AU name -> its action on the lids. 41-43 are FACS' closing series (droop, slit,
 #: closed); the lower lid moves little in a closure (it meets the upper one below the
-#: middle of the eye). 6, 7 and 44 raise the lower lid "up over the eyeball" (thesis 3.1).
+#: middle of the eye). 6, 7 and 44 raise the lower lid "up over the eyeball" (thesis 3.1);
+#: 6 mostly through its skin, the cheek pushing the lower lid up (aperture.py, CARRY).
 LID_ACTIONS = {
     "AU5": LidAction(raise_upper=16.0),
     "AU41": LidAction(close_upper=0.35),
@@ -72,8 +73,8 @@ LID_ACTIONS = {
     "AU43": _CLOSED,
     "AU45": _CLOSED,
     "AU46": _CLOSED,
-    "AU6": LidAction(close_upper=0.08, close_lower=0.3),
-    "AU7": LidAction(close_upper=0.12, close_lower=0.5),
+    "AU6": LidAction(close_lower=0.1),
+    "AU7": LidAction(close_upper=0.08, close_lower=0.5),
     "AU44": LidAction(close_upper=0.4, close_lower=0.65),
 }
 
