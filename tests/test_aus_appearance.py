@@ -146,7 +146,13 @@ class TestMedial:
 
 
 def one_sided(rig):
-    return [au.number for au in rig.action_units if au.symmetry != Symmetry.MEDIAL]
+    """The AUs whose sides move alone (a MEDIAL AU has one zipper, an ON AU moves both),
+    and that move the skin (the gaze AUs 61 and 62 turn the globes only)."""
+    return [au.number for au in rig.action_units if au.symmetry == Symmetry.OFF and moves_skin(au)]
+
+
+def moves_skin(au) -> bool:
+    return any(getattr(m, "mobility", 1.0) != 0 for a in au.zippers[0].affectors for m in a.muscles)
 
 
 def test_left_only_moves_stay_on_the_left(rig, marks, rest):
@@ -168,6 +174,12 @@ def test_left_only_moves_stay_on_the_left(rig, marks, rest):
 
 
 def test_every_au_at_e_moves_the_face_and_stays_finite(rig):
+    from facerender.face.parts.eyerig import GAZE_ACTIONS
+
     for au in rig.action_units:
         P = rig.control_points(parse_facs(str(au.number), rig))
-        assert np.isfinite(P).all() and np.abs(P - rig.mask.control_points).max() > AU_MOVE_MIN, au.name
+        assert np.isfinite(P).all(), au.name
+        if moves_skin(au):
+            assert np.abs(P - rig.mask.control_points).max() > AU_MOVE_MIN, au.name
+        else:  # it turns the globes (tests/test_face_gaze.py)
+            assert au.name in GAZE_ACTIONS and np.array_equal(P, rig.mask.control_points), au.name

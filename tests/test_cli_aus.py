@@ -8,6 +8,7 @@ from facerender.files.rig import load_rig
 from facerender.muscles.emotions import PROTOTYPES
 
 CHAPTER_3 = (6, 7, 9, 10, 11, 13, 14, 15, 16, 17, 20, 26, 27, 38, 39, 44)
+EYES = (5, 41, 42, 43, 45, 46, 61, 62, 63, 64)  # the lids' and the gaze's (docs/muscles.md)
 
 
 def test_the_table_has_every_au(capsys):
@@ -15,18 +16,19 @@ def test_the_table_has_every_au(capsys):
     lines = capsys.readouterr().out.splitlines()
     rows = {line.split()[0]: line for line in lines[1:]}
     assert lines[0].split()[:3] == ["AU", "FACS", "name"]
-    assert set(rows) == {f"AU{n}" for n in (1, 2, 4, 12, *CHAPTER_3)}
+    assert set(rows) == {f"AU{n}" for n in (1, 2, 4, 12, *CHAPTER_3, *EYES)}
     assert "Inner Brow Raiser" in rows["AU1"] and rows["AU1"].rstrip().endswith("appendix")
     assert "Jaw Drop" in rows["AU26"] and "medial" in rows["AU26"] and "1 hinge" in rows["AU26"]
     assert "Chin Raiser" in rows["AU17"] and "MEDIAL" in rows["AU17"]
-    assert all(rows[f"AU{n}"].rstrip().endswith("ours") for n in CHAPTER_3)
+    assert all(rows[f"AU{n}"].rstrip().endswith("ours") for n in (*CHAPTER_3, *EYES))
+    assert "lateral rectus" in rows["AU61"] and "?" not in rows["AU63"]
     assert "0.258" in rows["AU2"]
 
 
 def test_markdown_and_another_rig(tmp_path, capsys):
     assert main(["aus", "--markdown"]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert out[0].startswith("| AU | FACS name |") and len(out) == 2 + 20
+    assert out[0].startswith("| AU | FACS name |") and len(out) == 2 + 4 + len(CHAPTER_3) + len(EYES)
     assert main(["aus", "--rig", str(tmp_path / "none.file")]) == 2
 
 

@@ -104,7 +104,7 @@ def skin_labels(rig) -> list:
     """The labels of the zippers that move the skin (some muscle with a mobility; the gaze
     AUs 61 and 62 turn the globes and move no skin), in the rig's order."""
     def moves(z):
-        return any(m.mobility != 0 for a in z.affectors if a.lmax > a.lmin for m in a.muscles)
+        return any(getattr(m, "mobility", 1.0) != 0 for a in z.affectors if a.lmax > a.lmin for m in a.muscles)
 
     return [rig.zipper(k).label for k in rig.zipper_keys() if moves(rig.zipper(k))]
 

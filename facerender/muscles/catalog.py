@@ -46,6 +46,9 @@ MUSCLES = {
     42: "orbicularis oculi", 43: "levator palpebrae superioris relaxed, orbicularis oculi",
     44: "orbicularis oculi, pars palpebralis", 45: "orbicularis oculi, levator palpebrae relaxed",
     46: "orbicularis oculi, levator palpebrae relaxed",
+    61: "lateral rectus (left eye), medial rectus (right eye)",
+    62: "medial rectus (left eye), lateral rectus (right eye)",
+    63: "superior rectus, inferior oblique", 64: "inferior rectus, superior oblique",
 }
 
 #: The AUs the thesis implemented (section 3.4), whose files Appendix A.2.2 prints and the
