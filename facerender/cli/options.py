@@ -63,8 +63,9 @@ def load_face(rig_path=None, density: int | None = None, rule: str | None = None
     combined by ``rule`` (``--combine``; default the rig's default)."""
     from ..face import Face
     from ..files.rig import load_rig
+    from ..files.tokens import existing_file
     from ..muscles.combine import DEFAULT_RULE
 
-    if rig_path is not None and not rig_path.is_file():
-        raise InputError("rig name file not found", rig_path)
+    if rig_path is not None:
+        existing_file(rig_path, "rig name file")
     return Face(load_rig(rig_path, rule or DEFAULT_RULE), density)
