@@ -113,6 +113,11 @@ export class FaceView {
   // -- other parts, generically --------------------------------------------------------
   setPart(head, a) {
     const old = this.parts.get(head.name);
+    if (old && head.kind === "sphere" && old.userData.radius === head.radius) {
+      old.position.set(...head.center);  // a globe that turns (gaze): move and orient it
+      old.quaternion.setFromUnitVectors(new THREE.Vector3(0, 0, 1), new THREE.Vector3(...head.forward).normalize());
+      return;
+    }
     if (old && head.kind === "mesh" && old.geometry.attributes.position?.count === a.positions.length / 3) {
       old.geometry.attributes.position.array.set(a.positions); old.geometry.attributes.position.needsUpdate = true;
       old.geometry.attributes.normal.array.set(a.normals); old.geometry.attributes.normal.needsUpdate = true;
@@ -122,10 +127,12 @@ export class FaceView {
     let mesh;
     if (head.kind === "sphere") {
       const g = new THREE.SphereGeometry(head.radius, 64, 40);
-      if (head.material === "eye") this.paintIris(g, head.forward);
+      if (head.material === "eye") this.paintIris(g, [0, 0, 1]);  // about the local +z, turned to look
       mesh = new THREE.Mesh(g, new THREE.MeshStandardMaterial({ color: 0xffffff, roughness: 0.25,
         vertexColors: head.material === "eye" }));
+      mesh.userData.radius = head.radius;
       mesh.position.set(...head.center);
+      mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 0, 1), new THREE.Vector3(...head.forward).normalize());
     } else {
       const g = new THREE.BufferGeometry();
       g.setAttribute("position", new THREE.BufferAttribute(a.positions, 3));
