@@ -45,7 +45,7 @@ export class Panel {
       onsend(input.value);
     };
     input.addEventListener("keydown", (e) => { if (e.key === "Enter") go(); });
-    input.addEventListener("change", go);
+    input.addEventListener("change", () => { if (input.dataset.dirty) go(); });  // Enter sent it already
     input.addEventListener("input", () => { input.dataset.dirty = "1"; });
     this.boxes[field] = input;
     return input;
