@@ -132,7 +132,7 @@ def seeds(scenes: bool = True) -> list[Seed]:
         validate = ("validate", "{F}", "--rig", "{D}/rig/face.file")
         if p.suffix in (".spl", ".file"):
             out.append(Seed(rel, (validate, _pose("1+2+4+12"))))
-        elif p.suffix in (".au", ".mus"):
+        elif p.suffix in (".au", ".mus", ".hinge"):
             m = re.search(r"au(\d+)", rel)
             out.append(Seed(rel, (validate, _pose(m.group(1) if m else "1+2+4+12"))))
         elif p.suffix in (".scr", ".toml"):

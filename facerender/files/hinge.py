@@ -24,9 +24,11 @@ Example (the jaw of AU26)::
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from ..atomic import write_text
+from ..limits import MIN_DIRECTION
 from ..muscles.model import MAX_HINGE_DEGREES, Hinge
 from .mus import THESIS_GRID
 from .tokens import Tokens, format_float
@@ -63,12 +65,12 @@ def read_hinge(path: str | Path, grid: tuple[int, int] = THESIS_GRID, zipmax: fl
 def parse_hinge(tok: Tokens, grid: tuple[int, int] = THESIS_GRID, zipmax: float | None = None) -> Hinge:
     """A hinge from a token stream that holds exactly one (see :func:`read_hinge`)."""
     rows, cols = grid
-    joint, _ = tok.word("the joint name")
+    joint = tok.name("the joint name")
     line = tok.line()
     a = tok.vector("the hinge axis' first point")
     b = tok.vector("the hinge axis' second point")
-    if a == b:
-        raise tok.error("expected two distinct points on the hinge axis", line)
+    if math.dist(a, b) < MIN_DIRECTION:
+        raise tok.error(f"expected two distinct points on the hinge axis (at least {MIN_DIRECTION:g} apart)", line)
     line = tok.line()
     rate = tok.float("the rate (degrees per unit contraction)", -MAX_HINGE_RATE, MAX_HINGE_RATE)
     if zipmax is not None and abs(rate) * zipmax > MAX_HINGE_DEGREES:
