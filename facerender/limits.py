@@ -29,7 +29,7 @@ MIN_DIRECTION            1e-6         the length of a muscle direction (or any d
 MAX_REACH                100          how far one zipper can move one control point
 MAX_GEOMETRY             1000         any vertex, control point or sphere that is output
 MAX_FRAMES               10^7         frames of one script or timeline (116 h at 24 fps)
-MAX_TRACK_FRAMES         10^6         frames an AU track is resampled to (9 h at 30 fps)
+MAX_TRACK_FRAMES         200000       frames an AU track is resampled to (2.3 h at 24 fps)
 MAX_FPS                  1000         frames a second
 MAX_SPP                  65536        samples per pixel
 MAX_INPUT_BYTES          64 MiB       an input file (AU track CSVs: 1 GiB)
@@ -63,8 +63,9 @@ MAX_REACH = 100.0
 MAX_GEOMETRY = 1000.0
 #: Frames in one script or timeline (frame 0 included).
 MAX_FRAMES = 10_000_000
-#: Frames an AU track (CSV) is resampled to: each is a pose in memory (9 h at 30 fps).
-MAX_TRACK_FRAMES = 1_000_000
+#: Frames an AU track (CSV) is resampled to: each is a pose in memory, and a scene of the
+#: script ``import-au`` writes, which must stay readable (MAX_INPUT_BYTES): 2.3 h at 24 fps.
+MAX_TRACK_FRAMES = 200_000
 #: Frames a second of a timeline, a track or a clip.
 MAX_FPS = 1000.0
 #: Samples per pixel of any render.

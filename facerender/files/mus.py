@@ -71,7 +71,7 @@ def parse_mus(tok: Tokens, grid: tuple[int, int] = THESIS_GRID) -> Muscle:
             raise tok.error(f"control point ({r}, {c}) outside the {rows} x {cols} grid", line)
         points.append((r, c))
     if not tok.at_end():
-        extra = len(tok.items) - tok.pos
+        extra = tok.remaining()
         raise tok.error(f"expected {n} control points, found {n + (extra + 1) // 2}")
     return Muscle(direction, mobility, tuple(points))
 

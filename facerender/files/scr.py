@@ -23,7 +23,7 @@ from pathlib import Path
 
 from ..atomic import write_text
 from ..errors import InputError, shorten
-from ..limits import MAX_FRAMES
+from ..limits import MAX_FRAMES, MAX_INPUT_BYTES
 from ..motion import Move, Scene, Script, check_move, scene_moves
 from .tokens import Tokens, format_float, is_integer
 
@@ -116,5 +116,18 @@ def format_script(script: Script) -> str:
 
 
 def write_script(path: str | Path, script: Script) -> None:
-    """Write ``script``; :func:`read_script` reads back an equal Script."""
-    write_text(path, format_script(script))
+    """Write ``script``; :func:`read_script` reads back an equal Script.
+
+    Raises
+    ------
+    InputError
+        When the text would be larger than a script may be to be read back
+        (:data:`facerender.limits.MAX_INPUT_BYTES`): nothing is written.
+    """
+    text = format_script(script)
+    size = len(text.encode("utf-8"))
+    if size > MAX_INPUT_BYTES:
+        raise InputError(f"the script would be {size} bytes ({script.num_frames} frames), more than a script "
+                         f"may be to be read back ({MAX_INPUT_BYTES} bytes); render the source directly, or a "
+                         "shorter part of it", Path(path))
+    write_text(path, text)

@@ -21,6 +21,7 @@ import math
 import os
 import re
 import stat
+from array import array
 from pathlib import Path, PurePosixPath
 
 from ..errors import SHOWN_CHARS, InputError, shorten
@@ -153,21 +154,29 @@ class Tokens:
     def __init__(self, path: str | Path, what: str = "file"):
         self.path = Path(path)
         lines = split_lines(read_input(self.path, what))
-        self.items: list[tuple[str, int]] = []
+        # Two flat lists, not a list of (word, line) pairs: a 64 MiB file of one-character
+        # tokens stays under a gigabyte.
+        self.words: list[str] = []
+        self.word_lines = array("I")
         for number, line in enumerate(lines, start=1):
-            for word in line.split("#", 1)[0].split():
-                self.items.append((word, number))
+            words = line.split("#", 1)[0].split()
+            self.words += words
+            self.word_lines.extend([number] * len(words))
         self.pos = 0
         self.last_line = len(lines) or 1
 
     # -- looking -------------------------------------------------------------------
     def at_end(self) -> bool:
-        return self.pos >= len(self.items)
+        return self.pos >= len(self.words)
+
+    def remaining(self) -> int:
+        """Tokens not taken yet."""
+        return len(self.words) - self.pos
 
     def peek(self, ahead: int = 0) -> tuple[str, int] | None:
         """The token ``ahead`` places on, and its line, or None past the end."""
         i = self.pos + ahead
-        return self.items[i] if i < len(self.items) else None
+        return (self.words[i], self.word_lines[i]) if i < len(self.words) else None
 
     def line(self) -> int:
         """The line of the next token (or the last line at the end of the file)."""
@@ -182,7 +191,7 @@ class Tokens:
         """The next token as text, with its line; InputError at the end of the file."""
         if self.at_end():
             raise self.error(f"expected {what}, found the end of the file")
-        item = self.items[self.pos]
+        item = (self.words[self.pos], self.word_lines[self.pos])
         self.pos += 1
         return item
 
@@ -263,7 +272,7 @@ class Tokens:
     def expect_end(self, what: str) -> None:
         """InputError if anything is left after the last value of ``what``."""
         if not self.at_end():
-            word, line = self.items[self.pos]
+            word, line = self.peek()
             raise self.error(f"expected the end of the {what}, got {shorten(word)}", line)
 
 

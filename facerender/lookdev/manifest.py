@@ -181,7 +181,7 @@ def read_manifest(path: str | Path, goldens: str | Path | None = None) -> Manife
     bad = set(defaults_table) - set(DEFAULTS) - {"rig"}
     _check(not bad, path, dline, f"[defaults]: unknown key(s) {shorten(str(sorted(map(str, bad))), 200)}; expected "
                                  f"some of {sorted(DEFAULTS) + ['rig']}")
-    defaults = _settings(defaults_table, path, None, base)
+    defaults = _settings(defaults_table, path, dline, base)
 
     cases_data = data.get("case", [])
     _check(isinstance(cases_data, list) and cases_data, path, 1, "no cases; expected one or more [[case]] tables")

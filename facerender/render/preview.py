@@ -109,7 +109,10 @@ class PreviewSink:
         self.out = Path(out)
         self.dir = self.out / "preview"
         self.dir.mkdir(parents=True, exist_ok=True)
-        self.stream = list(frames) == list(range(count))
+        frames = list(frames)
+        # The whole sequence in order (compared without building range(count): --frames
+        # 0:1 of a script of 10^7 frames stays two frames' work).
+        self.stream = len(frames) == count and frames == list(range(count))
         self.fps, self.thumb = fps, thumb
         self.thumbs: dict[int, object] = {}
         self._writer = None
