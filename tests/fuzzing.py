@@ -259,11 +259,9 @@ def judge(argv, rc, text, out: Path, target: Path | None = None) -> str:
     if rc not in (0, 2):
         return f"exit{rc}"
     if rc == 2:
-        last = [line for line in text.splitlines() if line.startswith(("facerender ", "usage:"))]
         said = [line for line in text.splitlines() if line.startswith(f"facerender {argv[0]}:")]
         if len(said) != 1 or len(said[0]) > 600:
             return "bad-message"
-        del last
         if target is not None and f" {target}:" in said[0] and not _WHOLE_FILE.search(said[0]) \
                 and not re.search(rf" {re.escape(str(target))}:\d+: ", said[0]):
             return "no-line"
