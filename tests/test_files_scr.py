@@ -5,6 +5,7 @@ import pytest
 from facerender.files.rig import load_rig
 
 from facerender.cli import main as cli_main
+from facerender.files.rig import load_rig
 from facerender.files.scr import format_script, read_script, write_script
 from facerender.motion import Move, Scene, Script
 from facerender.paths import data_dir
