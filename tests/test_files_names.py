@@ -14,8 +14,8 @@ def test_default_rig_lists_the_mask_and_every_au():
     names = read_names(default_rig())
     assert names.patch == "../masks/default.spl"
     assert names.action_units[:3] == ("au1/au1.au", "au2/au2.au", "au4/au4.au")  # the appendix' first
-    assert {f"au{n}/au{n}.au" for n in (12, 6, 7, 9, 10, 11, 13, 14, 15, 16, 17, 20, 26, 27, 38, 39, 44)} \
-        <= set(names.action_units)
+    assert {f"au{n}/au{n}.au" for n in (12, 6, 7, 9, 10, 11, 13, 14, 15, 16, 17, 20, 26, 27, 38, 39, 44,
+                                        5, 41, 42, 43, 45, 46, 61, 62, 63, 64)} <= set(names.action_units)
     assert names.patch_path().resolve() == default_mask().resolve()
     assert [p.relative_to(RIG_DIR).as_posix() for p in names.au_paths()] == list(names.action_units)
 

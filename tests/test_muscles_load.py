@@ -1,10 +1,12 @@
 """load_rig: the default rig, and a bad rig stopping at the file that is wrong."""
 
 import shutil
+from pathlib import Path
 
 import pytest
 
 from facerender.errors import InputError
+from facerender.files.names import read_names
 from facerender.files.rig import load_rig
 from facerender.paths import default_mask, default_rig
 from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
@@ -12,9 +14,10 @@ from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
 def test_default_rig():
     rig = load_rig()
-    # the appendix' four and the sixteen of thesis chapter 3 (docs/aus.md)
+    # the appendix' four, the sixteen of thesis chapter 3 (docs/aus.md), the lids' and the gaze's
     assert sorted(rig.au_names(), key=lambda n: int(n[2:])) == [
-        f"AU{n}" for n in (1, 2, 4, 6, 7, 9, 10, 11, 12, 13, 14, 15, 16, 17, 20, 26, 27, 38, 39, 44)]
+        f"AU{n}" for n in (1, 2, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14, 15, 16, 17, 20, 26, 27, 38, 39, 41, 42, 43, 44, 45,
+                           46, 61, 62, 63, 64)]
     assert rig.mask.shape == (12, 16)
     assert rig.source == default_rig()
     assert load_rig(default_rig()).zipper_keys() == rig.zipper_keys()

@@ -176,7 +176,7 @@ class TestBadInput:
         ("fps = 24\n[[event]]\nau = 12\nstart = 0\nonset = 0.2\nend = 2\n", 2, "not both"),
         ("fps = 24\n[[event]]\nau = 12\nstart = 1\napex_start = 0.5\napex_end = 2\nend = 3\n", 2,
          "start < apex_start"),
-        ("fps = 24\n[[event]]\nau = 12\nstart = 0\nspeed = 3\n", 2, "unknown key"),
+        ("fps = 24\n[[event]]\nau = 12\nstart = 0\nspeed = 3\n", 5, "unknown key"),
         ("fps = 24\n[[event]\n", 2, "not valid TOML"),
     ])
     def test_one_line_with_the_place(self, tmp_path, body, line, what):
@@ -214,7 +214,7 @@ def test_cli_compiles_to_a_script_that_validates(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     assert read_script(out, load_rig()).num_frames == timeline_frames(read_timeline(p))
-    bad = write(tmp_path, "fps = 24\n[[event]]\nau = 45\nstart = 0\n", "bad.toml")
+    bad = write(tmp_path, "fps = 24\n[[event]]\nau = 45\nside = \"L\"\nstart = 0\n", "bad.toml")  # a blink is both eyes
     run = subprocess.run([sys.executable, "-m", "facerender", "timeline", str(bad), "--out", str(out)],
                          capture_output=True, text=True)
     assert run.returncode == 2 and run.stderr.count("\n") == 1 and f"{bad}:2:" in run.stderr

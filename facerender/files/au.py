@@ -141,7 +141,7 @@ def _check_reach(tok: Tokens, where: str, affectors, lines) -> None:
     reach: dict = {}
     for a, aff in enumerate(affectors):
         pull: dict = {}
-        for mus in aff.muscles:
+        for mus in getattr(aff, "muscles", ()):  # other affector kinds bound their own reach
             if isinstance(mus, Hinge):  # a turn of at most MAX_HINGE_DEGREES (parse_hinge)
                 continue
             for rc in mus.points:
