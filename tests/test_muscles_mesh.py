@@ -11,12 +11,10 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from facerender.files.au import read_au
 from facerender.muscles import parse_facs
 from facerender.files.rig import load_rig
 from facerender.muscles import Rig, Symmetry
 from facerender.skin.tessellate import tessellate
-from muscle_fixtures import TEST_DATA
 from tolerances import APPEARANCE_MIN, LEFT_ONLY_LEAK, MESH_MIRROR_ATOL, STILL_ATOL
 
 LANDMARKS = {"inner_brow": (0.15, -0.10, 0.10), "outer_brow": (0.40, -0.12, 0.18), "mouth_corner": (0.22, -0.11, -0.87)}

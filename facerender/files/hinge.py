@@ -28,7 +28,7 @@ from pathlib import Path
 
 from ..atomic import write_text
 from ..muscles.model import MAX_HINGE_DEGREES, Hinge
-from .mus import THESIS_GRID
+from .mus import THESIS_GRID, parse_point
 from .tokens import Tokens, format_float
 
 __all__ = ["read_hinge", "parse_hinge", "format_hinge", "write_hinge", "HINGE_SUFFIX"]
@@ -76,14 +76,8 @@ def parse_hinge(tok: Tokens, grid: tuple[int, int] = THESIS_GRID, zipmax: float 
     n = tok.int("the number of control points", 1, rows * cols)
     points, weights = [], []
     for i in range(n):
-        if tok.at_end():
-            raise tok.error(f"expected {n} control points, found {i}")
-        line = tok.line()
-        r = tok.int(f"the row of control point {i + 1}", high=None)
-        c = tok.int(f"the column of control point {i + 1}", high=None)
+        (r, c), line = parse_point(tok, i, n, grid)
         w = tok.float(f"the weight of control point {i + 1}", 0.0, 1.0, open_lo=True)
-        if not (0 <= r < rows and 0 <= c < cols):
-            raise tok.error(f"control point ({r}, {c}) outside the {rows} x {cols} grid", line)
         if (r, c) in points:
             raise tok.error(f"control point ({r}, {c}) listed twice", line)
         points.append((r, c))

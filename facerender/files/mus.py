@@ -56,24 +56,28 @@ def read_mus(path: str | Path, grid: tuple[int, int] = THESIS_GRID) -> Muscle:
 
 def parse_mus(tok: Tokens, grid: tuple[int, int] = THESIS_GRID) -> Muscle:
     """Read a muscle from a token stream that holds exactly one (see :func:`read_mus`)."""
-    rows, cols = grid
     direction = tok.direction("the muscle direction")
     mobility = tok.float("mobility", -MAX_MOBILITY, MAX_MOBILITY)
     n = tok.int("the number of control points", 1, MAX_MUSCLE_POINTS)
-    points = []
-    for i in range(n):
-        if tok.at_end():
-            raise tok.error(f"expected {n} control points, found {i}")
-        line = tok.line()
-        r = tok.int(f"the row of control point {i + 1}", high=None)
-        c = tok.int(f"the column of control point {i + 1}", high=None)
-        if not (0 <= r < rows and 0 <= c < cols):
-            raise tok.error(f"control point ({r}, {c}) outside the {rows} x {cols} grid", line)
-        points.append((r, c))
+    points = [parse_point(tok, i, n, grid)[0] for i in range(n)]
     if not tok.at_end():
         extra = len(tok.items) - tok.pos
         raise tok.error(f"expected {n} control points, found {n + (extra + 1) // 2}")
     return Muscle(direction, mobility, tuple(points))
+
+
+def parse_point(tok: Tokens, i: int, n: int, grid: tuple[int, int]) -> tuple[tuple[int, int], int]:
+    """The ``i``-th (0-based) of ``n`` control points, ``row col`` inside ``grid``, and its
+    line (the muscle's and the hinge's files list them alike)."""
+    rows, cols = grid
+    if tok.at_end():
+        raise tok.error(f"expected {n} control points, found {i}")
+    line = tok.line()
+    r = tok.int(f"the row of control point {i + 1}", high=None)
+    c = tok.int(f"the column of control point {i + 1}", high=None)
+    if not (0 <= r < rows and 0 <= c < cols):
+        raise tok.error(f"control point ({r}, {c}) outside the {rows} x {cols} grid", line)
+    return (r, c), line
 
 
 def format_mus(muscle: Muscle) -> str:
