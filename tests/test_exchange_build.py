@@ -57,11 +57,13 @@ def test_every_part_exported_generically(face, asset):
 def test_blendshapes_only_where_a_zipper_moves_a_part(face, asset):
     moved = {(b.name, b.part) for b in asset.blendshapes}
     labels = {face.rig.zipper(k).label for k in face.rig.zipper_keys()}
-    assert {name for name, part in moved if part == "skin"} == labels
+    sideways = {label for label in labels if label.startswith(("AU61", "AU62"))}  # turn the globes, move no skin
+    assert {name for name, part in moved if part == "skin"} == labels - sideways
+    # a globe turns with the gaze zippers of its side, and only with them
+    assert {name for name, part in moved if part == "eye_l"} == {f"AU6{n}L" for n in (1, 2, 3, 4)}
     # the tag rides on the left lip corner: AU12L moves it, the brows do not
     brows = {f"AU{n}{s}" for n in (1, 2, 4) for s in "LR"}
     assert ("AU12L", "tag") in moved and not any(part == "tag" and name in brows for name, part in moved)
-    assert not any(part.startswith("eye") for _, part in moved)
     # the dark cups behind the openings hang from the posed rims: the lips move the mouth's,
     # the brows move none
     assert ("AU12L", "cavity_mouth") in moved

@@ -61,7 +61,7 @@ def parse_mus(tok: Tokens, grid: tuple[int, int] = THESIS_GRID) -> Muscle:
     n = tok.int("the number of control points", 1, MAX_MUSCLE_POINTS)
     points = [parse_point(tok, i, n, grid)[0] for i in range(n)]
     if not tok.at_end():
-        extra = len(tok.items) - tok.pos
+        extra = tok.remaining()
         raise tok.error(f"expected {n} control points, found {n + (extra + 1) // 2}")
     return Muscle(direction, mobility, tuple(points))
 
