@@ -31,7 +31,9 @@ def flat_rig_copy(folder: Path) -> Path:
     for f in RIG_DIR.rglob("*"):
         if f.is_file() and f.suffix in (".au", ".mus"):
             shutil.copy(f, folder / f.name)
-    (folder / "face.file").write_text("../masks/default.spl\n4\nau1.au\nau2.au\nau4.au\nau12.au\n")
+    text = " ".join(line.split("#")[0] for line in (RIG_DIR / "face.file").read_text().splitlines())
+    names = [Path(w).name for w in text.split() if w.endswith(".au")]
+    (folder / "face.file").write_text(f"../masks/default.spl\n{len(names)}\n" + "\n".join(names) + "\n")
     return folder
 
 

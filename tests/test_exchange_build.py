@@ -59,9 +59,12 @@ def test_blendshapes_only_where_a_zipper_moves_a_part(face, asset):
     labels = {face.rig.zipper(k).label for k in face.rig.zipper_keys()}
     assert {name for name, part in moved if part == "skin"} == labels
     # the tag rides on the left lip corner: AU12L moves it, the brows do not
-    assert ("AU12L", "tag") in moved and not any(part == "tag" and name.startswith("AU1") and name != "AU12L"
-                                                 and name != "AU12R" for name, part in moved)
-    assert not any(part.startswith(("eye", "cavity")) for _, part in moved)
+    brows = {f"AU{n}{side}" for n in (1, 2, 4) for side in "LR"}
+    assert ("AU12L", "tag") in moved and not any(part == "tag" and name in brows for name, part in moved)
+    # the eyes never move; the mouth's cavity hangs on the lips, so it moves with them
+    assert not any(part.startswith("eye") for _, part in moved)
+    assert ("AU12L", "cavity_mouth") in moved and not any(part == "cavity_mouth" and name in brows
+                                                           for name, part in moved)
 
 
 def test_blend_is_exact_at_a_level_of_one_zipper(face, asset):

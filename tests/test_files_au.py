@@ -82,7 +82,10 @@ class TestAppendixFiles:
     def test_validate_accepts_every_shipped_file(self, capsys):
         files = sorted(RIG_DIR.rglob("*.au")) + sorted(RIG_DIR.rglob("*.mus")) + [rig_file("face.file")]
         assert cli_main(["validate", *map(str, files)]) == 0
-        assert len(capsys.readouterr().out.splitlines()) == len(files) == 4 + 28 + 1
+        assert len(capsys.readouterr().out.splitlines()) == len(files)
+        # the appendix's 4 AUs and 28 muscle files are among them, and the lips' AUs
+        names = {f.name for f in files}
+        assert {"au1.au", "au2.au", "au4.au", "au12.au", "AU1L.mus", "AU12R_3.mus", "au23.au"} <= names
 
 
 class TestReferences:

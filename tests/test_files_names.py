@@ -10,10 +10,11 @@ from facerender.paths import default_mask, default_rig
 from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
 
-def test_default_rig_lists_the_mask_and_four_aus():
+def test_default_rig_lists_the_mask_and_its_aus():
     names = read_names(default_rig())
     assert names.patch == "../masks/default.spl"
-    assert names.action_units == ("au1/au1.au", "au2/au2.au", "au4/au4.au", "au12/au12.au")
+    assert names.action_units[:4] == ("au1/au1.au", "au2/au2.au", "au4/au4.au", "au12/au12.au")  # the appendix's
+    assert all(a == f"au{n}/au{n}.au" for a, n in zip(names.action_units, (1, 2, 4, 12, 18, 22, 23, 24, 25, 28)))
     assert names.patch_path().resolve() == default_mask().resolve()
     assert [p.relative_to(RIG_DIR).as_posix() for p in names.au_paths()] == list(names.action_units)
 

@@ -12,7 +12,8 @@ from muscle_fixtures import RIG_DIR, flat_rig_copy, rig_file
 
 def test_default_rig():
     rig = load_rig()
-    assert rig.au_names() == ["AU1", "AU2", "AU4", "AU12"]
+    assert rig.au_names()[:4] == ["AU1", "AU2", "AU4", "AU12"]  # the appendix's, then the new ones
+    assert {"AU18", "AU22", "AU23", "AU24", "AU25", "AU28"} <= set(rig.au_names())
     assert rig.mask.shape == (12, 16)
     assert rig.source == default_rig()
     assert load_rig(default_rig()).zipper_keys() == rig.zipper_keys()
@@ -49,7 +50,8 @@ def test_bad_mask_reported_in_the_mask(rig_copy):
 
 def test_one_folder_per_au_and_the_legacy_flat_layout_read_alike(tmp_path):
     """data/rig/auN/ holds each AU with its muscles; round one's flat folder still reads."""
-    assert sorted(p.parent.name for p in RIG_DIR.glob("*/*.au")) == ["au1", "au12", "au2", "au4"]
+    assert all(p.parent.name == p.stem for p in RIG_DIR.glob("*/*.au"))
+    assert {"au1", "au2", "au4", "au12"} <= {p.parent.name for p in RIG_DIR.glob("*/*.au")}
     (tmp_path / "masks").mkdir()
     shutil.copy(default_mask(), tmp_path / "masks")
     flat = load_rig(flat_rig_copy(tmp_path / "flat") / "face.file")

@@ -126,7 +126,7 @@ class TestOneSide:
     @pytest.mark.parametrize("number", ["1", "2", "4", "12"])
     def test_symmetry_on_mirrors(self, rig, mesh, rest, mirror_pairs, number):
         name = f"AU{number}"
-        aus = [replace(au, symmetry=Symmetry.ON) for au in rig.action_units]
+        aus = [replace(au, symmetry=Symmetry.ON) if len(au.zippers) == 2 else au for au in rig.action_units]
         on = Rig(rig.mask, aus)
         pose = on.with_length(on.rest_pose(), (name, 0), on.zipmax((name, 0)))
         assert pose[(name, 1)] == pose[(name, 0)]

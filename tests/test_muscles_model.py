@@ -9,6 +9,7 @@ import pytest
 from facerender.errors import InputError
 from facerender.files.au import read_au
 from facerender.muscles import Muscle, Rig, Symmetry
+from facerender.muscles.model import Sphincter
 from muscle_fixtures import TEST_DATA, flat_patch, simple_au, thesis_rig_on_flat
 from tolerances import CONTINUITY_GAIN, CONTINUITY_EPS, DISPLACEMENT_ATOL
 
@@ -26,6 +27,16 @@ def reference_control_points(rig: Rig, pose) -> np.ndarray:
             per_point = {}
             for aff in zipper.affectors:
                 c = min(max(z, aff.lmin), aff.lmax) - aff.lmin
+                if isinstance(aff, Sphincter):  # toward the centre, in the plane across the axis
+                    a = np.array(aff.axis) / np.linalg.norm(aff.axis)
+                    radii = {}
+                    for p in aff.points:
+                        v = np.array(aff.centre) - P0[p]
+                        radii[p] = v - np.dot(v, a) * a
+                    rho_max = max(np.linalg.norm(v) for v in radii.values())
+                    for p, v in radii.items():
+                        per_point[p] = per_point.get(p, np.zeros(3)) + aff.mobility * c * v / rho_max
+                    continue
                 for mus in aff.muscles:
                     u = np.array(mus.direction) / np.linalg.norm(mus.direction)
                     for p in mus.points:

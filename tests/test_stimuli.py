@@ -26,7 +26,9 @@ DESIGN = """
     sides = ["L", "R"]
     views = ["front", "left"]
     """
-COLUMNS = ["file", "exr", "sidecar", "kind", "expression", "facs", "AU1", "AU2", "AU4", "AU12", "side", "intensity",
+#: One column per AU of the rig, by number (the appendix's, then the lips').
+AU_COLUMNS = ["AU1", "AU2", "AU4", "AU12", "AU18", "AU22", "AU23", "AU24", "AU25", "AU28"]
+COLUMNS = ["file", "exr", "sidecar", "kind", "expression", "facs", *AU_COLUMNS, "side", "intensity",
            "view", "yaw", "scene", "identity", "seed", "settings_hash", "frames"]
 
 
@@ -59,7 +61,7 @@ def test_every_cell_once_with_its_row(stimulus_set):
         number = r["expression"][2:]
         assert r["facs"] == f"{r['side']}{number}{'' if r['intensity'] == 'E' else r['intensity']}"
         assert r[f"AU{number}"] == r["intensity"]
-        assert all(r[a] == "" for a in ("AU1", "AU2", "AU4", "AU12") if a != f"AU{number}")
+        assert all(r[a] == "" for a in AU_COLUMNS if a != f"AU{number}")
         assert r["yaw"] == ("0.0" if r["view"] == "front" else "30.0") and r["scene"] == "facs"
         assert (r["identity"], r["seed"], r["kind"], r["frames"]) == ("default", "0", "still", "1")
         assert Image.open(out / r["file"]).size == (32, 32)

@@ -16,7 +16,7 @@ import warnings
 
 import numpy as np
 
-from ..render.materials import CAVITY_ALBEDO, SKIN, eye_texture, iris_degrees
+from ..render.materials import CAVITY_ALBEDO, MOUTH, SKIN, eye_texture, iris_degrees
 from ..render.phong import phong_to_beckmann
 from ..color import to_srgb8
 from .asset import Material
@@ -55,5 +55,7 @@ def material_for(name: str, shape=None) -> Material:
         return Material(name, (1.0, 1.0, 1.0), _EYE_ROUGHNESS, base_color_texture=image)
     if name == "cavity":
         return Material(name, CAVITY_ALBEDO, 1.0)
+    if name in MOUTH:
+        return Material(name, tuple(MOUTH[name]["kd"]), phong_roughness(MOUTH[name]["exponent"]))
     warnings.warn(f"no PBR look for material {name!r}: exported grey", stacklevel=2)
     return Material(name, _GREY, 0.6)

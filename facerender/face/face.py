@@ -7,8 +7,9 @@ or places the eyes on its own.
 
 >>> from facerender.files.rig import load_rig
 >>> face = Face(load_rig(), density=2000)
->>> [p.name for p in face.parts]
-['skin', 'eye_l', 'eye_r', 'cavity_nostril_l', 'cavity_nostril_r', 'cavity_mouth']
+>>> [p.name for p in face.parts]  # doctest: +NORMALIZE_WHITESPACE
+['skin', 'eye_l', 'eye_r', 'teeth_upper', 'teeth_lower', 'gums_upper', 'gums_lower', 'tongue', 'lips',
+ 'cavity_mouth', 'cavity_nostril_l', 'cavity_nostril_r']
 >>> shape = face.shape("12")
 >>> shape["skin"].positions.shape[1], shape["eye_l"].radius > 0
 (3, True)
@@ -29,6 +30,7 @@ from ..muscles.model import key_text
 from .geometry import bounds_of, check_part
 from .parts import Frame, Part, SkinPart, cavity_parts
 from .parts.eyes import EyePart
+from .parts.mouth import mouth_parts
 
 __all__ = ["Face", "FaceShape", "default_parts"]
 
@@ -67,9 +69,12 @@ class FaceShape:
 
 def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
-    eye the mask seats, and a dark card behind every other opening."""
+    eye the mask seats, the mouth (teeth, gums, tongue, lips and the cavity behind them)
+    when the mask has one, and a dark cup behind every other opening."""
     skin = SkinPart(rig.mask, density)
-    return [skin, *(EyePart(g) for g in rig.mask.eyes), *cavity_parts(rig.mask)]
+    mouth = mouth_parts(rig.mask)
+    cavities = [c for c in cavity_parts(rig.mask) if not (mouth and c.hole == "mouth")]
+    return [skin, *(EyePart(g) for g in rig.mask.eyes), *mouth, *cavities]
 
 
 class Face:

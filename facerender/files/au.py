@@ -24,6 +24,16 @@ Then, for each side (left first; one side only for MEDIAL)::
         lmin lmax         active range of the zipper length (2 floats)
         num_mus           number of muscles (integer)
         mus_file          num_mus muscle file names
+      or a sphincter (the draw-string bag, facerender.muscles.model.Sphincter):
+        lmin lmax
+        sphincter         the keyword, where a plain affector has num_mus
+        cx cy cz          centre (3 floats, mask units)
+        ax ay az          axis: normal of the plane the curve contracts in (3 floats,
+                          at least 1e-6 long)
+        mobility          how far the farthest point moves per unit contraction (float
+                          in [-100, 100])
+        num_pts           points on the closed curve (integer, 3..64)
+        row col           num_pts control points, in order round the curve, none twice
 
 Muscle file names resolve against the folder of the .au file, a leading ``data/``
 dropped (:func:`facerender.files.tokens.resolve_reference`). Pulled to zipmax, one zipper
@@ -47,8 +57,8 @@ import numpy as np
 
 from ..atomic import write_text
 from ..errors import shorten
-from ..limits import MAX_COORDINATE, MAX_REACH
-from ..muscles.model import ActionUnit, Affector, Symmetry, Zipper
+from ..limits import MAX_COORDINATE, MAX_MOBILITY, MAX_REACH
+from ..muscles.model import MAX_SPHINCTER_POINTS, ActionUnit, Affector, Sphincter, Symmetry, Zipper
 from .mus import THESIS_GRID, format_mus, parse_mus
 from .tokens import Tokens, format_float, is_integer, is_number, number_text, resolve_reference
 
@@ -131,26 +141,50 @@ def _color(tok: Tokens) -> tuple:
 
 def _check_reach(tok: Tokens, where: str, affectors, lines) -> None:
     """InputError unless pulling the zipper to zipmax moves every control point by at
-    most :data:`~facerender.limits.MAX_REACH` (each affector's muscles summed at a point,
-    times its range; bounded by the triangle inequality), at the line of the affector that
-    moves the point most."""
+    most :data:`~facerender.limits.MAX_REACH` (each affector's reach at a point, its
+    range times its pull there, summed: the triangle inequality), at the line of the
+    affector that moves the point most."""
     reach: dict = {}
     for a, aff in enumerate(affectors):
-        pull: dict = {}
-        for mus in aff.muscles:
-            for rc in mus.points:
-                pull[rc] = pull.get(rc, 0.0) + mus.mobility * mus.unit
-        for rc, v in pull.items():
+        for rc, share in aff.reach().items():
             total, parts = reach.get(rc, (0.0, []))
-            share = (aff.lmax - aff.lmin) * float(np.linalg.norm(v))
             reach[rc] = (total + share, parts + [(share, a)])
     for rc, (total, parts) in reach.items():
         if total > MAX_REACH:
             share, a = max(parts)
             aff = affectors[a]
-            files = ", ".join(shorten(f) for f, m in zip(aff.files, aff.muscles) if rc in m.points)
+            if isinstance(aff, Sphincter):
+                what = "the sphincter's mobility"
+            else:
+                what = "the mobility of " + ", ".join(shorten(f) for f, m in zip(aff.files, aff.muscles)
+                                                      if rc in m.points)
             raise tok.error(f"the {where} zipper can move control point {rc} by {number_text(total)} mask units; "
-                            f"at most {MAX_REACH:g} (lmax - lmin times the mobility of {files})", lines[a])
+                            f"at most {MAX_REACH:g} (lmax - lmin times {what})", lines[a])
+
+
+def _read_sphincter(tok: Tokens, lmin: float, lmax: float, what: str, grid) -> Sphincter:
+    """The body of a ``sphincter`` affector (after its ``lmin lmax`` and the keyword)."""
+    rows, cols = grid
+    centre = tok.vector(f"the centre of the {what}")
+    axis = tok.direction(f"the axis of the {what}")
+    mobility = tok.float(f"the mobility of the {what}", -MAX_MOBILITY, MAX_MOBILITY)
+    n = tok.int(f"the number of points on the {what}'s curve", 3, MAX_SPHINCTER_POINTS)
+    points = []
+    for i in range(n):
+        line = tok.line()
+        r = tok.int(f"the row of point {i + 1} of the {what}", high=None)
+        c = tok.int(f"the column of point {i + 1} of the {what}", high=None)
+        if not (0 <= r < rows and 0 <= c < cols):
+            raise tok.error(f"control point ({r}, {c}) outside the {rows} x {cols} grid", line)
+        if (r, c) in points:
+            raise tok.error(f"control point ({r}, {c}) twice on the {what}'s curve", line)
+        points.append((r, c))
+    return Sphincter(lmin, lmax, centre, axis, mobility, tuple(points))
+
+
+#: Affector kinds after ``lmin lmax``, by keyword (a plain affector has its muscle count
+#: there instead): keyword -> reader(tokens, lmin, lmax, what, grid) -> affector.
+AFFECTOR_KINDS = {"sphincter": _read_sphincter}
 
 
 def _read_side(tok, path, side, zipmax, num_aff, grid, cache) -> Zipper:
@@ -169,6 +203,15 @@ def _read_side(tok, path, side, zipmax, num_aff, grid, cache) -> Zipper:
         if not 0.0 <= lmin <= lmax <= zipmax:
             raise tok.error(f"expected 0 <= lmin <= lmax <= zipmax ({number_text(zipmax)}) for the {what}, "
                             f"got {number_text(lmin)} {number_text(lmax)}", line)
+        kind = tok.peek()
+        if kind is not None and not is_number(kind[0]):
+            word, kline = tok.word(f"the number of muscles of the {what} (or an affector kind: "
+                                   f"{', '.join(AFFECTOR_KINDS)})")
+            if word not in AFFECTOR_KINDS:
+                raise tok.error(f"expected the number of muscles of the {what}, or an affector kind "
+                                f"({', '.join(AFFECTOR_KINDS)}), got {shorten(word)}", kline)
+            affectors.append(AFFECTOR_KINDS[word](tok, lmin, lmax, what, grid))
+            continue
         num_mus = tok.int(f"the number of muscles of the {what}", 1)
         files, muscles = [], []
         for m in range(num_mus):
@@ -192,6 +235,11 @@ def format_au(au: ActionUnit) -> str:
         lines += ["", " ".join(f(x) for x in zipper.origin), " ".join(f(x) for x in zipper.point),
                   zipper.label, " ".join(f(x) for x in zipper.label_pos), ""]
         for aff in zipper.affectors:
+            if isinstance(aff, Sphincter):
+                lines += [f"{f(aff.lmin)} {f(aff.lmax)}", "sphincter", " ".join(f(x) for x in aff.centre),
+                          " ".join(f(x) for x in aff.axis), f(aff.mobility), str(len(aff.points)),
+                          *(f"{r} {c}" for r, c in aff.points)]
+                continue
             lines += [f"{f(aff.lmin)} {f(aff.lmax)}", str(len(aff.muscles)), *aff.files]
     return "\n".join(lines) + "\n"
 
@@ -205,7 +253,7 @@ def write_au(path: str | Path, au: ActionUnit, muscles: bool = True) -> None:
         written: dict[Path, object] = {}
         for zipper in au.zippers:
             for aff in zipper.affectors:
-                for ref, mus in zip(aff.files, aff.muscles):
+                for ref, mus in zip(getattr(aff, "files", ()), getattr(aff, "muscles", ())):
                     target = resolve_reference(path.parent, ref)
                     if written.setdefault(target, mus) != mus:
                         raise ValueError(f"{au.name}: two different muscles would be written to {target}")

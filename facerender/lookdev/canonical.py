@@ -39,6 +39,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..fit import umeyama
+
 __all__ = ["EYE_CORNERS", "read_obj_vertices", "read_regions", "umeyama", "inter_ocular", "facemesh_to_model",
            "CanonicalFit", "fit_canonical"]
 
@@ -55,37 +57,6 @@ def read_obj_vertices(path) -> np.ndarray:
 def read_regions(path) -> dict:
     """{region: (K,) int64 landmark indices} from a JSON file ``{name: [i, ...]}``."""
     return {name: np.asarray(idx, dtype=np.int64) for name, idx in json.loads(Path(path).read_text()).items()}
-
-
-def umeyama(src: np.ndarray, dst: np.ndarray, scale: bool = True):
-    """The similarity ``dst ~ s R src + t`` of least squared error (Umeyama 1991, eq. 40-42).
-
-    Parameters
-    ----------
-    src, dst : (N, 3) float64
-        Corresponding points.
-    scale : bool
-        Fit the uniform scale (else s = 1: a rigid fit).
-
-    Returns
-    -------
-    s : float
-    R : (3, 3) float64
-        A rotation (det +1: no reflection).
-    t : (3,) float64
-    """
-    src, dst = np.asarray(src, np.float64), np.asarray(dst, np.float64)
-    mu_s, mu_d = src.mean(axis=0), dst.mean(axis=0)
-    a, b = src - mu_s, dst - mu_d
-    cov = b.T @ a / len(src)
-    U, D, Vt = np.linalg.svd(cov)
-    S = np.eye(3)
-    if np.linalg.det(U) * np.linalg.det(Vt) < 0:
-        S[2, 2] = -1.0
-    R = U @ S @ Vt
-    var = (a * a).sum() / len(src)
-    s = float(np.trace(np.diag(D) @ S) / var) if scale else 1.0
-    return s, R, mu_d - s * R @ mu_s
 
 
 def inter_ocular(points: np.ndarray) -> float:

@@ -6,7 +6,8 @@ arithmetic the thesis leaves implicit (SPEC.md section 4; docs/muscles.md):
 - a zipper length z lies in [0, zipmax]; its marker sits at
   ``zipper + z * unit(origin - zipper)``;
 - an affector's contraction is ``c = clamp(z, lmin, lmax) - lmin``;
-- a muscle moves each of its points by ``mobility * c * unit(dir)``;
+- a muscle moves each of its points by ``mobility * c * unit(dir)``; a sphincter draws its
+  closed curve toward its centre, similar to itself (:class:`Sphincter`);
 - within one zipper the displacements of a point add up;
 - across different zippers (different AUs, or the two sides of one AU) the displacements
   ``d`` of one point combine as ``sum(|d| d) / sum(|d|)`` (zero when all are zero);
@@ -42,12 +43,15 @@ import numpy as np
 from ..errors import InputError
 from ..limits import MIN_DIRECTION
 
-__all__ = ["Symmetry", "Muscle", "Affector", "Zipper", "ActionUnit", "ActionUnits", "ZipperKey", "side_name",
-           "key_text"]
+__all__ = ["Symmetry", "Muscle", "Affector", "Sphincter", "Zipper", "ActionUnit", "ActionUnits", "ZipperKey",
+           "side_name", "key_text", "MAX_SPHINCTER_POINTS"]
 
 ZipperKey = tuple  # (au_name: str, side: int); side 0 = left, 1 = right
 
 MAX_MUSCLE_POINTS = 10  # Muscle.pts[10] in face.h
+#: A sphincter's closed curve: 3 to this many control points (the thesis, 7.6: sphincters
+#: "require more control points than linear/parallel muscles").
+MAX_SPHINCTER_POINTS = 64
 
 
 class Symmetry(enum.IntEnum):
@@ -140,6 +144,117 @@ class Affector:
         """``clamp(z, lmin, lmax) - lmin``: how far this affector's muscles pull."""
         return np.clip(z, self.lmin, self.lmax) - self.lmin
 
+    @property
+    def points(self) -> tuple:
+        """Every control point the affector moves, once each, in order of first mention."""
+        return tuple(dict.fromkeys(p for m in self.muscles for p in m.points))
+
+    def unit_displacements(self, rest: np.ndarray) -> dict:
+        """{(row, col): (3,) float64}: how far each point moves per unit contraction, the
+        muscles' ``mobility * unit(dir)`` summed (``rest``, the mask's (R, C, 3) control
+        points, is not needed by plain muscles)."""
+        out: dict = {}
+        for mus in self.muscles:
+            step = mus.mobility * mus.unit
+            for rc in mus.points:
+                out[rc] = out.get(rc, 0.0) + step
+        return out
+
+    def reach(self) -> dict:
+        """{(row, col): float}: the most this affector moves each point, mask units
+        (``(lmax - lmin) * |summed mobility * unit(dir)|``; the readers bound it)."""
+        return {rc: (self.lmax - self.lmin) * float(np.linalg.norm(v))
+                for rc, v in self.unit_displacements(None).items()}
+
+
+@dataclass(frozen=True)
+class Sphincter:
+    """A sphincter: points on a closed curve drawn toward a centre, the "draw-string bag"
+    (thesis fig. 5.4 and section 7.6; SPEC.md section 9: the orbicularis oris and oculi).
+
+    Contracting by ``c``, the curve draws toward ``centre`` in the plane perpendicular to
+    ``axis``, similar to itself: each point moves along its in-plane radius by
+    ``mobility * c * rho / rho_max``, where ``rho`` is its in-plane distance from the
+    centre at rest and ``rho_max`` the largest. The curve's length therefore shrinks by
+    the fraction ``mobility * c / rho_max``, and the farthest point (a lip corner) moves by
+    ``mobility * c``; a point on the axis does not move. Depth along the axis is
+    untouched: a pucker's push forward is a plain muscle beside it.
+
+    Attributes
+    ----------
+    lmin, lmax : float
+        The active range of the zipper length, ``0 <= lmin <= lmax``.
+    centre : (3,) tuple of float
+        Mask units.
+    axis : (3,) tuple of float
+        Normal of the plane the curve contracts in (not unit length; normalised on use).
+    mobility : float
+        How far the farthest point moves per unit contraction (negative: the bag opens).
+    points : tuple of (row, col)
+        The curve's control points in order round it, 3 to :data:`MAX_SPHINCTER_POINTS`,
+        none twice.
+    """
+
+    lmin: float
+    lmax: float
+    centre: tuple
+    axis: tuple
+    mobility: float
+    points: tuple
+
+    def __post_init__(self):
+        object.__setattr__(self, "lmin", float(self.lmin))
+        object.__setattr__(self, "lmax", float(self.lmax))
+        object.__setattr__(self, "centre", tuple(float(x) for x in self.centre))
+        object.__setattr__(self, "axis", tuple(float(x) for x in self.axis))
+        object.__setattr__(self, "mobility", float(self.mobility))
+        object.__setattr__(self, "points", tuple((int(r), int(c)) for r, c in self.points))
+        if not 0.0 <= self.lmin <= self.lmax:
+            raise ValueError(f"a sphincter needs 0 <= lmin <= lmax, got {self.lmin}, {self.lmax}")
+        if len(self.centre) != 3 or len(self.axis) != 3 or not all(map(math.isfinite, self.centre + self.axis)):
+            raise ValueError("a sphincter's centre and axis are 3 finite floats each")
+        if math.hypot(*self.axis) < MIN_DIRECTION:
+            raise ValueError(f"a sphincter's axis must not be (near) the zero vector, got {self.axis}")
+        if not 3 <= len(self.points) <= MAX_SPHINCTER_POINTS or len(set(self.points)) != len(self.points):
+            raise ValueError(f"a sphincter's curve has 3 to {MAX_SPHINCTER_POINTS} distinct points, "
+                             f"got {len(self.points)}")
+
+    def contraction(self, z):
+        """``clamp(z, lmin, lmax) - lmin``: how far the draw-string is pulled."""
+        return np.clip(z, self.lmin, self.lmax) - self.lmin
+
+    def radii(self, rest: np.ndarray) -> np.ndarray:
+        """(K, 3) float64: each point's in-plane vector toward the centre at rest, from the
+        mask's (R, C, 3) control points ``rest``."""
+        a = _unit(self.axis)
+        p = np.array([rest[r, c] for r, c in self.points], dtype=np.float64)
+        v = np.asarray(self.centre) - p
+        return v - (v @ a)[:, None] * a
+
+    def unit_displacements(self, rest: np.ndarray) -> dict:
+        """{(row, col): (3,) float64}: ``mobility * radius / rho_max`` per point.
+
+        Raises
+        ------
+        ValueError
+            Every point lies on the axis (the curve has no radius to draw in), or the
+            contraction would draw the curve through its centre.
+        """
+        v = self.radii(rest)
+        rho_max = float(np.linalg.norm(v, axis=1).max())
+        if not rho_max > 0:
+            raise ValueError("a sphincter's points all lie on its axis")
+        if abs(self.mobility) * (self.lmax - self.lmin) >= rho_max and self.mobility > 0:
+            raise ValueError(f"the sphincter would draw its curve through its centre: mobility x (lmax - lmin) = "
+                             f"{self.mobility * (self.lmax - self.lmin):.4g}, the curve's largest radius "
+                             f"{rho_max:.4g}")
+        return {rc: self.mobility * vi / rho_max for rc, vi in zip(self.points, v)}
+
+    def reach(self) -> dict:
+        """{(row, col): float}: the most this sphincter moves each point, ``(lmax - lmin)
+        * |mobility|`` (the farthest point's; the others move less)."""
+        return {rc: (self.lmax - self.lmin) * abs(self.mobility) for rc in self.points}
+
 
 @dataclass(frozen=True)
 class Zipper:
@@ -156,7 +271,7 @@ class Zipper:
         Label text (``"AU2L"``).
     label_pos : (2,) tuple of float
         Label position in the thesis' screen (VDC) coordinates.
-    affectors : tuple of Affector
+    affectors : tuple of Affector or Sphincter
     """
 
     origin: tuple

@@ -4,7 +4,8 @@ The arithmetic SPEC.md section 4 fixes (the thesis leaves it implicit; docs/musc
 
 - a zipper length z lies in [0, zipmax]; an affector's contraction is
   ``c = clamp(z, lmin, lmax) - lmin``;
-- a muscle moves each of its points by ``mobility * c * unit(dir)``;
+- a muscle moves each of its points by ``mobility * c * unit(dir)``; a sphincter draws its
+  closed curve toward its centre, similar to itself (its directions are the rest mask's);
 - within one zipper the displacements of a point add up;
 - across different zippers (different AUs, or the two sides of one AU) the displacements
   ``d`` of one point combine as ``sum(|d| d) / sum(|d|)`` (zero when all are zero);
@@ -96,13 +97,15 @@ class DenseRig:
             for side, zipper in enumerate(au.zippers):
                 for aff in zipper.affectors:
                     v = np.zeros((rows * cols, 3))
-                    for mus in aff.muscles:
-                        step = mus.mobility * mus.unit
-                        for r, c in mus.points:
-                            if not (0 <= r < rows and 0 <= c < cols):
-                                raise InputError(
-                                    f"{au.name}: control point ({r}, {c}) outside the {rows} x {cols} grid")
-                            v[r * cols + c] += step
+                    for r, c in aff.points:
+                        if not (0 <= r < rows and 0 <= c < cols):
+                            raise InputError(f"{au.name}: control point ({r}, {c}) outside the {rows} x {cols} grid")
+                    try:
+                        steps = aff.unit_displacements(mask.control_points)
+                    except ValueError as exc:
+                        raise InputError(f"{au.name}: {exc}") from None
+                    for (r, c), step in steps.items():
+                        v[r * cols + c] += step
                     aff_zip.append(index[(au.name, side)])
                     lmin.append(aff.lmin)
                     lmax.append(aff.lmax)
@@ -114,7 +117,7 @@ class DenseRig:
         followers = np.flatnonzero(roots != np.arange(rows * cols))
         # Only the points some muscle pulls, and their tie groups, ever move: work on those.
         touched = {r * cols + c for au in action_units for z in au.zippers for a in z.affectors
-                   for m in a.muscles for r, c in m.points}
+                   for r, c in a.points}
         touched_roots = np.unique(roots[sorted(touched)]) if touched else np.zeros(0, dtype=np.int64)
         active = np.flatnonzero(np.isin(roots, touched_roots))
         vec = np.array(vec).reshape(n_aff, rows * cols, 3) if n_aff else np.zeros((0, rows * cols, 3))

@@ -1,5 +1,5 @@
 """Materials: a part's material name -> its BSDF (the skin on the Phong BSDF, the eyes,
-the cavities).
+the cavities, the lips, teeth, gums and tongue).
 
 Every function returns a ``mi.load_dict`` BSDF dict for the current variant. The skin is
 wrapped in ``twosided`` so a mask tessellated with either winding shades the same.
@@ -19,7 +19,7 @@ import numpy as np
 
 from .phong import bsdf_dict
 
-__all__ = ["SKIN", "MATERIALS", "part_bsdf", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "PUPIL_DEG",
+__all__ = ["SKIN", "MOUTH", "MATERIALS", "part_bsdf", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "PUPIL_DEG",
            "IRIS_DEG", "CAVITY_ALBEDO"]
 
 #: The skin preset: a light, slightly ruddy diffuse base and a broad, weak sheen
@@ -36,6 +36,15 @@ LIMBUS = (0.06, 0.04, 0.03)
 PUPIL = (0.01, 0.01, 0.01)
 #: The inside of the mouth and nostrils: nearly black, as in a photograph.
 CAVITY_ALBEDO = (0.02, 0.012, 0.012)
+#: The mouth's parts on the Phong BSDF (kd + ks <= 1 per channel): the lips' vermilion
+#: (redder and a little glossier than the skin: moist), enamel (ivory, glossy), gums and
+#: tongue (pink, wet). Plain looks to tell the parts apart; a film look may replace them.
+MOUTH = {
+    "lip": {"kd": [0.55, 0.25, 0.24], "ks": [0.08, 0.08, 0.08], "exponent": 30.0},
+    "teeth": {"kd": [0.78, 0.74, 0.64], "ks": [0.15, 0.15, 0.15], "exponent": 60.0},
+    "gums": {"kd": [0.62, 0.28, 0.30], "ks": [0.10, 0.10, 0.10], "exponent": 40.0},
+    "tongue": {"kd": [0.58, 0.26, 0.26], "ks": [0.12, 0.12, 0.12], "exponent": 35.0},
+}
 
 
 def skin_bsdf(kd=None, ks=None, exponent=None, variant: str | None = None) -> dict:
@@ -103,8 +112,16 @@ def _cavity(spec, shape, variant):
     return {"type": "twosided", "bsdf": diffuse_bsdf(CAVITY_ALBEDO)}
 
 
+def _mouth(name):
+    def build(spec, shape, variant):
+        p = MOUTH[name]
+        return {"type": "twosided", "material": bsdf_dict(p["kd"], p["ks"], p["exponent"], variant)}
+
+    return build
+
+
 #: material name -> builder(scene spec, the part's shape, variant) -> BSDF dict.
-MATERIALS = {"skin": _skin, "eye": _eye, "cavity": _cavity}
+MATERIALS = {"skin": _skin, "eye": _eye, "cavity": _cavity, **{name: _mouth(name) for name in MOUTH}}
 
 
 def part_bsdf(material: str, spec, shape, variant: str) -> dict:

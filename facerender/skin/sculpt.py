@@ -27,7 +27,8 @@ from .bspline import basis_matrix, greville, knot_vector
 from .orifices import seat_eyes
 from .patch import SplinePatch, TrimCurve, enforce_ties
 
-__all__ = ["ROWS", "COLS", "FURROW_ROWS", "CREASE_COLS", "default_ties", "sculpt_default", "grid_to_uv"]
+__all__ = ["ROWS", "COLS", "FURROW_ROWS", "CREASE_COLS", "default_ties", "sculpt_default", "grid_to_uv", "surface_uv",
+           "mouth_trim", "LIPS_UPPER_OUTER", "LIPS_LOWER_OUTER", "MOUTH_SAMPLES"]
 
 ROWS, COLS = 12, 16
 #: Rows whose doubled points make the infraorbital (5) and nasolabial (8) furrows; the
@@ -137,6 +138,61 @@ def grid_to_uv(rows, cols, u_knots, v_knots) -> np.ndarray:
     return np.stack([u, v], axis=-1)
 
 
+#: The vermilion border, the outline of the mouth's opening in the mask (the lips are their
+#: own patches, tied to its rim: facerender/face/parts/lips.py): canonical landmarks from
+#: the left corner to the midline, MediaPipe's lipsUpperOuter / lipsLowerOuter contours.
+LIPS_UPPER_OUTER = (291, 409, 270, 269, 267, 0)
+LIPS_LOWER_OUTER = (291, 375, 321, 405, 314, 17)
+#: Points of the mouth's trimming curve (half round the lower edge, half the upper); the
+#: curve interpolates the outline at its knots, the corners at t = 0 (left) and t = 1/2.
+MOUTH_SAMPLES = 32
+
+
+def surface_uv(patch: SplinePatch, xz: np.ndarray, guess: np.ndarray, steps: int = 30) -> np.ndarray:
+    """(M, 2) (u, v) where the rest surface passes the points ``xz`` (M, 2) (x and z, mask
+    units), by Newton's method on (S_x, S_z) from ``guess`` (M, 2) (u, v)."""
+    from .tessellate import surface_basis
+
+    uv = np.array(guess, dtype=np.float64)
+    flat = patch.control_points.reshape(-1, 3)[:, [0, 2]]
+    for _ in range(steps):
+        B, Bu, Bv = surface_basis(patch, np.clip(uv, 0.0, 1.0))
+        r = B @ flat - xz
+        J = np.stack([Bu @ flat, Bv @ flat], axis=2)  # (M, 2 [x, z], 2 [u, v])
+        uv = uv - np.linalg.solve(J, r[..., None])[..., 0]
+    return np.clip(uv, 0.0, 1.0)
+
+
+def mouth_trim(patch: SplinePatch) -> TrimCurve:
+    """The mouth's trimming curve: the vermilion border (the canonical face's outer lip
+    contour, :data:`LIPS_UPPER_OUTER` and :data:`LIPS_LOWER_OUTER`) on ``patch``'s rest
+    surface. Its control polygon is solved so the periodic cubic passes through the outline
+    at ``t = k / MOUTH_SAMPLES``: t = 0 is the left corner, t in (0, 1/2) the lower edge
+    (left to right), t = 1/2 the right corner, t in (1/2, 1) the upper edge (back to the left)."""
+    V = canonical_points()
+    n = MOUTH_SAMPLES // 2
+
+    def edge(landmarks):
+        p = V[list(landmarks)][:, [0, 2]]  # (x, z) from the corner to the midline
+        x = p[0, 0] * np.cos(np.linspace(0.0, np.pi / 2, n // 2 + 1))  # corner .. midline, denser at the corner
+        z = np.interp(x, p[::-1, 0], p[::-1, 1])
+        half = np.stack([x, z], axis=1)
+        mirrored = half[-2::-1] * [-1.0, 1.0]
+        return np.concatenate([half, mirrored])  # left corner .. right corner, n + 1 points
+
+    lower, upper = edge(LIPS_LOWER_OUTER), edge(LIPS_UPPER_OUTER)
+    xz = np.concatenate([lower[:-1], upper[::-1][:-1]])  # round: lower left->right, upper right->left
+    # a first guess from the grid's own layout: the column by x along row 9.5, the row by z
+    cols = np.interp(xz[:, 0], np.concatenate([-_X_LEFT[9][::-1], _X_LEFT[9]]),
+                     np.arange(COLS))
+    rows = np.interp(-xz[:, 1], -_Z_ROW, np.arange(ROWS))
+    uv = surface_uv(patch, xz, grid_to_uv(rows, cols, patch.u_knots, patch.v_knots))
+    # interpolation: (P[k-1] + 4 P[k] + P[k+1]) / 6 = uv[k], a circulant system
+    K = len(uv)
+    A = (np.eye(K) * 4 + np.roll(np.eye(K), 1, axis=1) + np.roll(np.eye(K), -1, axis=1)) / 6.0
+    return TrimCurve("mouth", np.linalg.solve(A, uv))
+
+
 def _almond(center_rc, half_w, half_h, n=12, droop=0.0, pinch=0.6):
     """Control polygon (row, col) of an almond-shaped opening."""
     a = np.linspace(0, 2 * np.pi, n, endpoint=False)
@@ -154,8 +210,6 @@ def _holes(u_knots, v_knots) -> tuple:
         "eye_r": _almond((4.5, 4.4), 1.1, 0.3, droop=0.05, pinch=0.7),
         "nostril_l": _almond((7.55, 8.45), 0.30, 0.22, n=8, pinch=0.2),
         "nostril_r": _almond((7.55, 6.55), 0.30, 0.22, n=8, pinch=0.2),
-        # the mouth between rows 9 and 10, its corners next to columns 4 and 11
-        "mouth": _almond((9.5, 7.5), 3.45, 0.10, n=16, pinch=0.7),
     }
     holes = []
     for name, rc in shapes.items():
@@ -190,6 +244,7 @@ def sculpt_default() -> SplinePatch:
     patch = SplinePatch("default", P, u_knots, v_knots, ties, _holes(u_knots, v_knots))
     from dataclasses import replace
 
+    patch = replace(patch, holes=(*patch.holes, mouth_trim(patch)))
     return replace(patch, eyes=seat_eyes(patch))
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from .bspline import M_S
 
-__all__ = ["curve_points", "sample_curve", "point_in_polygon", "check_trims", "TRIM_BORDER_MARGIN", "TRIM_MIN_GAP",
+__all__ = ["curve_points", "curve_tangents", "sample_curve", "point_in_polygon", "check_trims", "TRIM_BORDER_MARGIN", "TRIM_MIN_GAP",
            "TRIM_MIN_AREA"]
 
 #: A trimming curve keeps this far (in u and v) from the patch's border: the border's
@@ -56,6 +56,23 @@ def curve_points(control: np.ndarray, t: np.ndarray, order: int = 4) -> np.ndarr
     weights = U @ M_S  # (M, 4) for points seg-1 .. seg+2
     idx = (seg[:, None] + np.arange(-1, 3)[None, :]) % K
     return np.einsum("ma,mad->md", weights, control[idx])
+
+
+def curve_tangents(control: np.ndarray, t: np.ndarray, order: int = 4) -> np.ndarray:
+    """(M, 2) float64: the derivative of the closed curve with respect to ``t`` (one turn
+    per unit) at parameters ``t``, exactly (the derivative of :func:`curve_points`)."""
+    control = np.asarray(control, dtype=np.float64)
+    K = len(control)
+    s = np.mod(np.asarray(t, dtype=np.float64), 1.0) * K
+    seg = np.minimum(np.floor(s).astype(int), K - 1)
+    w = s - seg
+    if order == 2:
+        return (control[(seg + 1) % K] - control[seg]) * K
+    if order != 4:
+        raise ValueError(f"trim curve order must be 2 or 4, got {order}")
+    dU = np.stack([3 * w**2, 2 * w, np.ones_like(w), np.zeros_like(w)], axis=1)
+    idx = (seg[:, None] + np.arange(-1, 3)[None, :]) % K
+    return K * np.einsum("ma,mad->md", dU @ M_S, control[idx])
 
 
 def sample_curve(control: np.ndarray, spacing: float, scale=(1.0, 1.0), order: int = 4):

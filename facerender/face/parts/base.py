@@ -9,7 +9,7 @@ the skin) or must not pass through another (lips and teeth) can use them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -28,11 +28,15 @@ class Frame:
         The mask's control points moved by the rig for ``pose``.
     shapes : dict {part name: shape}
         The parts shaped so far this frame, in the face's order.
+    memo : dict
+        Values several parts derive from this frame and share (the jaw's motion,
+        :func:`facerender.face.parts.jaw.jaw_motion`), computed by the first that asks.
     """
 
     pose: dict
     control_points: np.ndarray
     shapes: dict
+    memo: dict = field(default_factory=dict)
 
 
 class Part:

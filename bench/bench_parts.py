@@ -1,0 +1,86 @@
+"""Pose -> every part's geometry, per part, at the default density.
+
+For a handful of expressions, the median time of each part's ``shape(frame)`` (the parts
+in the face's order, each seeing the ones before it; the lips' constraints, meeting each
+other and keeping off the teeth, run inside theirs) and of the whole ``Face.shape``. Then
+the lips' least clearance from the teeth over the sweep the tests make (every lip and jaw
+AU alone and in pairs at A-E): the analytic distance from every lip vertex, edge midpoint
+and triangle centroid to the nearest crown. Target for the whole face: 10 ms a pose.
+"""
+
+import itertools
+import time
+
+import numpy as np
+
+from .timing import median_ms
+
+EXPRESSIONS = ("neutral", "12", "18", "25+26", "27", "23+24", "28")
+#: The mouth's Action Units the sweep takes (those the rig has).
+MOUTH_AUS = ("18", "22", "23", "24", "25", "26", "27", "28")
+
+
+def _mouth_clearance(face, rig, levels) -> tuple[float, str, int]:
+    """The least distance from the lips (vertices, edge midpoints, centroids) to a crown."""
+    from facerender.face.parts import Frame
+    from facerender.face.parts.jaw import jaw_motion
+
+    names = [n for n in MOUTH_AUS if f"AU{n}" in rig.au_names()]
+    poses = [f"{n}{k}" for k in levels for n in names]
+    poses += [f"{a}{k}+{b}{k}" for k in levels for a, b in itertools.combinations(names, 2)]
+    dent = face.part("lips").dentition
+    worst, where = np.inf, None
+    for expr in poses:
+        shape = face.shape(expr)
+        jaw = jaw_motion(Frame(shape.pose, shape.control_points, {}), rig.mask.control_points)
+        m = shape["lips"]
+        p, f = np.asarray(m.positions, np.float64), m.faces
+        a, b, c = p[f[:, 0]], p[f[:, 1]], p[f[:, 2]]
+        pts = np.concatenate([p, (a + b) / 2, (b + c) / 2, (c + a) / 2, (a + b + c) / 3])
+        d = min(dent.distance(pts, "upper")[0].min(), dent.distance(pts, "lower", jaw)[0].min())
+        if d < worst:
+            worst, where = d, expr
+    return worst, where, len(poses)
+
+
+def main(repeat: int = 100):
+    from facerender.face import Face
+    from facerender.face.parts import Frame
+    from facerender.files.rig import load_rig
+
+    rig = load_rig()
+    t = time.perf_counter()
+    face = Face(rig)
+    face.shape(None)
+    print(f"default face: {len(face.parts)} parts, skin {face.skin.n_vertices} vertices "
+          f"(built in {time.perf_counter() - t:.2f} s)")
+    names = [p.name for p in face.parts]
+    exprs = [e for e in EXPRESSIONS if all(f"AU{n}" in rig.au_names() for n in e.replace("neutral", "").split("+")
+                                           if n)]
+    print(f"{'expression':<10} " + " ".join(f"{n[:11]:>11}" for n in names) + f" {'Face.shape':>11}   "
+          f"(median ms of {repeat})")
+    wholes, parts = [], []
+    for expr in exprs:
+        pose = face.pose(expr)
+        frame = Frame(dict(pose), rig.control_points(pose), {})
+        row = []
+        for part in face.parts:
+            row.append(median_ms(lambda: part.shape(frame), repeat))
+            frame.shapes[part.name] = part.shape(frame)
+        whole = median_ms(lambda: face.shape(pose), repeat)
+        wholes.append(whole)
+        parts.append(row)
+        print(f"{expr:<10} " + " ".join(f"{v:11.3f}" for v in row) + f" {whole:11.3f}")
+    mouth = [i for i, n in enumerate(names) if n in ("teeth_upper", "teeth_lower", "gums_upper", "gums_lower",
+                                                      "tongue", "lips", "cavity_mouth")]
+    share = float(np.median([sum(r[i] for i in mouth) for r in parts]))
+    print(f"pose -> every part (Face.shape): {np.median(wholes):.2f} ms/pose (median over expressions)  "
+          f"[target <= 10 ms]; the mouth's parts {share:.2f} ms of it")
+    t = time.perf_counter()
+    worst, where, n = _mouth_clearance(face, rig, "ABCDE")
+    print(f"lips' least clearance from the teeth over {n} poses (lip and jaw AUs alone and in pairs at A-E): "
+          f"{worst:.5f} mask units at {where} ({time.perf_counter() - t:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()
