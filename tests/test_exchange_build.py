@@ -61,10 +61,11 @@ def test_blendshapes_only_where_a_zipper_moves_a_part(face, asset):
     # the tag rides on the left lip corner: AU12L moves it, the brows do not
     brows = {f"AU{n}{side}" for n in (1, 2, 4) for side in "LR"}
     assert ("AU12L", "tag") in moved and not any(part == "tag" and name in brows for name, part in moved)
-    # the eyes never move; the mouth's cavity hangs on the lips, so it moves with them
     assert not any(part.startswith("eye") for _, part in moved)
-    assert ("AU12L", "cavity_mouth") in moved and not any(part == "cavity_mouth" and name in brows
-                                                           for name, part in moved)
+    # the dark cups behind the openings hang from the posed rims (the mouth's from the
+    # lips): the lips move the mouth's, the brows move none
+    assert ("AU12L", "cavity_mouth") in moved
+    assert not any(part.startswith("cavity") and name in brows for name, part in moved)
 
 
 def test_blend_is_exact_at_a_level_of_one_zipper(face, asset):

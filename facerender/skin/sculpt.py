@@ -40,14 +40,17 @@ CREASE_COLS = (5, 9)
 # Surface x of the face's left half (columns 8..15) for each row, mask units. The scale
 # is MediaPipe's canonical face at S_IOD mask units per inter-ocular distance (see
 # canonical_points): eyes at x = +-0.343, eye corners 0.20 and 0.48, mouth corners 0.27,
-# the nose wings 0.175, the face's side (in front of the ear) 0.83.
+# the nose wings 0.175, the face's side (in front of the ear) 0.83. The inner brow points
+# (column 8 of rows 2-4) stand 0.11 from the midline, not the canonical 0.06: AU4 draws
+# them 0.111 toward it (au4.au, verbatim), and nearer than that the two brows pass through
+# each other at the glabella (800 triangles turned over at AU4E).
 _X_LEFT = np.array(
     [
         [0.06, 0.17, 0.29, 0.41, 0.53, 0.64, 0.74, 0.82],  # 0 hairline
         [0.06, 0.17, 0.30, 0.43, 0.56, 0.68, 0.79, 0.87],  # 1 forehead
-        [0.06, 0.17, 0.31, 0.44, 0.57, 0.70, 0.81, 0.90],  # 2 upper brow
-        [0.06, 0.16, 0.30, 0.44, 0.57, 0.69, 0.80, 0.89],  # 3 brow
-        [0.06, 0.17, 0.30, 0.43, 0.56, 0.68, 0.80, 0.90],  # 4 eye cover fold
+        [0.11, 0.17, 0.31, 0.44, 0.57, 0.70, 0.81, 0.90],  # 2 upper brow
+        [0.11, 0.16, 0.30, 0.44, 0.57, 0.69, 0.80, 0.89],  # 3 brow
+        [0.11, 0.17, 0.30, 0.43, 0.56, 0.68, 0.80, 0.90],  # 4 eye cover fold
         [0.07, 0.19, 0.19, 0.40, 0.40, 0.63, 0.63, 0.91],  # 5 infraorbital furrow (doubled)
         [0.08, 0.17, 0.29, 0.41, 0.54, 0.68, 0.81, 0.93],  # 6 nose side / cheek
         [0.07, 0.17, 0.28, 0.40, 0.53, 0.67, 0.80, 0.92],  # 7 nostrils / cheek
@@ -58,8 +61,11 @@ _X_LEFT = np.array(
     ]
 )
 # Surface z of each row (the face's horizontals), mask units: eye centres at -0.086, the
-# base of the nose -0.60, the mouth -0.84, the chin boss -1.33 (canonical_points).
-_Z_ROW = np.array([0.72, 0.46, 0.30, 0.14, 0.02, -0.19, -0.36, -0.50, -0.63, -0.74, -0.91, -1.46])
+# base of the nose -0.60, the mouth -0.84, the chin boss -1.33 (canonical_points). Rows 1-2
+# stand higher than the canonical 0.46 and 0.30 to leave AU2 room: it raises the brow rows
+# 3-4 by 0.258 (au2.au, verbatim), and past row 2 the forehead folds into a shelf (570
+# triangles turned over at AU2E with row 2 at 0.30, none from 0.38 up).
+_Z_ROW = np.array([0.72, 0.54, 0.40, 0.14, 0.02, -0.19, -0.36, -0.50, -0.63, -0.74, -0.91, -1.46])
 # Row 11 is the mask's lower border: the chin in the middle, rising along the jaw line.
 _Z_JAW = np.array([-1.46, -1.45, -1.43, -1.39, -1.33, -1.26, -1.17, -1.07])
 
