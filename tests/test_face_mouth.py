@@ -15,6 +15,7 @@ from facerender.files.rig import load_rig
 from facerender.muscles import ActionUnit, Affector, Muscle, Rig, Symmetry, Zipper
 from facerender.skin.tessellate import surface_basis
 from facerender.skin.trim import curve_points
+from raycast import camera_rays, first_triangle_hit
 from tolerances import APPEARANCE_MIN, DISPLACEMENT_ATOL
 
 DENSITY = 2000
@@ -244,3 +245,40 @@ class TestCavity:
             facing = (cross[big] * np.asarray(m.normals)[f[big]].mean(axis=1)).sum(axis=1)
             assert (facing > 0).mean() > 0.97, name
             assert np.allclose(np.linalg.norm(m.normals, axis=1), 1.0), name
+
+
+VIEWS = {"front": (0.0, -3.0, -0.8), "three_quarter": (2.0, -2.4, -0.7)}
+SEEN = ("skin", "lips", "teeth_upper", "teeth_lower", "gums_upper", "gums_lower", "tongue", "cavity_mouth")
+
+
+def what_is_seen(shape, origin, n=24):
+    """The part each of n x n rays from ``origin`` through the lips' box hits first."""
+    lips = np.asarray(shape["lips"].positions, np.float64)
+    lo, hi = lips.min(axis=0), lips.max(axis=0)
+    xs, zs = np.linspace(lo[0], hi[0], n), np.linspace(lo[2], hi[2], n)
+    targets = np.stack(np.meshgrid(xs, [lo[1]], zs, indexing="ij"), -1).reshape(-1, 3)
+    o, d = camera_rays(origin, targets)
+    best = np.full(len(o), np.inf)
+    hit = np.full(len(o), "", dtype=object)
+    for name in SEEN:
+        m = shape[name]
+        t = first_triangle_hit(o, d, m.positions, m.faces)
+        closer = t < best
+        best[closer], hit[closer] = t[closer], name
+    return hit
+
+
+def test_teeth_seen_between_the_parted_lips(face):
+    """With the jaw dropped (26) and the mouth stretched (27) rays from the front and the
+    three-quarter view find the teeth between the lips; at rest none does."""
+    for expr in jaw_aus(face):
+        shape = face.shape(expr)
+        for view, origin in VIEWS.items():
+            hit = what_is_seen(shape, origin)
+            assert (hit == "teeth_upper").sum() >= 3, (expr, view)
+            if expr != "26":
+                assert (hit == "teeth_lower").sum() >= 3, (expr, view)
+            if view == "front":  # the mouth is closed behind: no ray through it gets out
+                assert not (hit == "").any(), expr
+    rest = what_is_seen(face.shape(None), VIEWS["front"])
+    assert not np.isin(rest, ["teeth_upper", "teeth_lower", "tongue", "gums_upper", "gums_lower"]).any()
