@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 from facerender.cli import main as cli_main
+from facerender.files.rig import load_rig
 from facerender.paths import data_dir
 
 
@@ -196,7 +197,8 @@ class TestScripts:
         scr = data / "scripts" / "sup.scr"
         scr.write_text(f"1\n2 1\n0 {token} 0 0.1\n")
         rc, said = run(capsys, "validate", scr)
-        assert rc == 2 and said.endswith(f"{scr}:3: unknown AU '{token}' in script; the rig has AU1, AU2, AU4, AU12")
+        names = ", ".join(load_rig().au_names())
+        assert rc == 2 and said.endswith(f"{scr}:3: unknown AU '{token}' in script; the rig has {names}")
 
     def test_unicode_digit_in_au_head(self, data, capsys):
         au = data / "rig" / "au12" / "au12.au"
@@ -282,11 +284,12 @@ class TestOutput:
 
     @pytest.fixture
     def small_disk(self, tmp_path):
-        """A 2 MB tmpfs (root with CAP_SYS_ADMIN); skipped elsewhere. A few whole-face OBJ
-        frames (skin, globes, cards: ~0.3 MB each at --density 400) fit, then it is full."""
+        """A 12 MB tmpfs (root with CAP_SYS_ADMIN); skipped elsewhere. A few whole-face OBJ
+        frames (skin, globes, teeth, lips, the mouth's inside: ~2.5 MB each at --density
+        400) fit, then it is full."""
         mnt = tmp_path / "disk"
         mnt.mkdir()
-        if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2m", "tmpfs", str(mnt)],
+        if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=12m", "tmpfs", str(mnt)],
                           capture_output=True).returncode:
             pytest.skip("cannot mount a small tmpfs here")
         yield mnt

@@ -237,7 +237,8 @@ class TestCavity:
 
     def test_winding_and_normals(self, face):
         shape = face.shape("25")
-        for name in ("lips", "teeth_upper", "teeth_lower", "gums_upper", "gums_lower", "tongue", "cavity_mouth"):
+        for name in ("lips", "teeth_upper", "teeth_lower", "gums_upper", "gums_lower", "tongue", "cavity_mouth",
+                     "ala_l", "ala_r"):
             m = shape[name]
             p, f = np.asarray(m.positions, np.float64), m.faces
             cross = np.cross(p[f[:, 1]] - p[f[:, 0]], p[f[:, 2]] - p[f[:, 0]])

@@ -3,6 +3,7 @@
 import pytest
 
 from facerender.cli import main as cli_main
+from facerender.files.rig import load_rig
 from facerender.files.scr import format_script, read_script, write_script
 from facerender.motion import Move, Scene, Script
 from facerender.paths import data_dir
@@ -67,8 +68,7 @@ def test_empty_scene_holds(tmp_path, rig):
 
 
 @pytest.mark.parametrize("text, line, message", [
-    ("1\n10 1\n0 AU7 0.0 0.1\n", 3, "unknown AU 'AU7' in script; the rig has AU1, AU2, AU4, AU12, AU18, AU22, "
-                                  "AU23, AU24, AU25, AU28"),
+    ("1\n10 1\n0 AU7 0.0 0.1\n", 3, "unknown AU 'AU7' in script; the rig has " + ", ".join(load_rig().au_names())),
     ("1\n10 1\n0 AU1 x 0.1\n", 3, "expected a float for xstart of move 1 of scene 1, got 'x'"),
     ("1\n10 2\n0 AU1 0.0 0.1\n", 3, "expected 2 moves in scene 1, found 1"),
     ("2\n10 1\n0 AU1 0.0 0.1\n", 3, "expected 2 scenes, found 1"),

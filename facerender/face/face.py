@@ -9,7 +9,7 @@ or places the eyes on its own.
 >>> face = Face(load_rig(), density=2000)
 >>> [p.name for p in face.parts]  # doctest: +NORMALIZE_WHITESPACE
 ['skin', 'eye_l', 'eye_r', 'teeth_upper', 'teeth_lower', 'gums_upper', 'gums_lower', 'tongue', 'lips',
- 'cavity_mouth', 'cavity_nostril_l', 'cavity_nostril_r']
+ 'cavity_mouth', 'ala_l', 'ala_r']
 >>> shape = face.shape("12")
 >>> shape["skin"].positions.shape[1], shape["eye_l"].radius > 0
 (3, True)
@@ -31,6 +31,7 @@ from .geometry import bounds_of, check_part
 from .parts import Frame, Part, SkinPart, cavity_parts
 from .parts.eyes import EyePart
 from .parts.mouth import mouth_parts
+from .parts.nose import ala_parts
 
 __all__ = ["Face", "FaceShape", "default_parts"]
 
@@ -76,8 +77,11 @@ def default_parts(rig, density: int | None = None) -> list[Part]:
     when the mask has one, and a dark cup behind every other opening."""
     skin = SkinPart(rig.mask, density)
     mouth = mouth_parts(rig.mask)
-    cavities = [c for c in cavity_parts(rig.mask) if not (mouth and c.hole == "mouth")]
-    return [skin, *(EyePart(g) for g in rig.mask.eyes), *mouth, *cavities]
+    alae = ala_parts(rig.mask)
+    closed = {"mouth"} if mouth else set()
+    closed |= {a.hole.name for a in alae}
+    cavities = [c for c in cavity_parts(rig.mask) if c.hole not in closed]
+    return [skin, *(EyePart(g) for g in rig.mask.eyes), *mouth, *alae, *cavities]
 
 
 class Face:

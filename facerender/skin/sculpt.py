@@ -214,8 +214,8 @@ def _holes(u_knots, v_knots) -> tuple:
         # (toward the nose) a little lower than the outer
         "eye_l": _almond((4.5, 10.6), 1.1, 0.3, droop=-0.05, pinch=0.7),
         "eye_r": _almond((4.5, 4.4), 1.1, 0.3, droop=0.05, pinch=0.7),
-        "nostril_l": _almond((7.55, 8.45), 0.30, 0.22, n=8, pinch=0.2),
-        "nostril_r": _almond((7.55, 6.55), 0.30, 0.22, n=8, pinch=0.2),
+        "nostril_l": _almond((7.62, 8.50), 0.34, 0.27, n=8, pinch=0.2, droop=0.06),
+        "nostril_r": _almond((7.62, 6.50), 0.34, 0.27, n=8, pinch=0.2, droop=-0.06),
     }
     holes = []
     for name, rc in shapes.items():

@@ -2,31 +2,30 @@
 (thesis 7.6: "the lips ... need to be represented as distinct patches"; SPEC.md section 9).
 
 The mask's mouth opening is the vermilion border (:func:`facerender.skin.sculpt.mouth_trim`).
-Each lip (upper, lower) is a surface ``X(s, w)``: ``s`` runs along its half of the rim from
-the face's left corner (s = 0) to the right (s = 1), ``w`` across the lip from the rim
-(w = 0) over the vermilion, round the free edge where the lips meet (the stomion), and back
-into the mouth over the mucosa to the sulcus in front of the gums (w = 1). Across, it is
-a clamped cubic B-spline (The NURBS Book A3.1) of :data:`PROFILE` control points
+Each lip (upper, lower) is a rim surface (:mod:`facerender.face.parts.rim`: a clamped cubic
+B-spline across, its control points in the rim's moving frame, the first the rim itself):
+``s`` runs along its half of the rim from the face's left corner (s = 0) to the right
+(s = 1), ``w`` across the lip from the rim (w = 0) over the vermilion, round the free edge
+where the lips meet (the stomion), and back into the mouth over the mucosa to the sulcus
+in front of the gums (w = 1). The lips' control points are sculpted at rest
+(:func:`_rest_profiles`: Cupid's bow and vermilion from the rim, the edges meeting, the
+mucosa clear of teeth and gums, everything tapered to the corners); the frame moves with
+the skin, so every AU that moves the mask round the mouth carries, stretches and rolls
+the lips (a skin that tilts forward everts them; one pulled in rolls them in).
 
-    Q_0(s) = rim(s)                                  (this frame's mask: C0, exactly)
-    Q_k(s) = rim(s) + a_k(s) T(s) + b_k(s) D(s) + c_k(s) N(s),   k >= 1
+Per frame, after the skin:
 
-in the rim's moving frame: T along the rim, N the skin's outward normal there, D = across
-the rim into the opening. The offsets (a, b, c) are the lip's own control points, fixed per
-mask (sculpted at rest: :func:`_rest_profiles`); the frame moves with the skin, so every
-AU that moves the mask round the mouth carries, stretches and rolls the lips (a skin that
-tilts forward everts them; one pulled in rolls them in), and a jaw that lowers the lower
-rim parts them.
-
-Two constraints act on the lips every frame, on the vertices:
-
+- **the inside rides the bones** (:func:`_split_jaw`): the lower lip's free edge and mucosa
+  follow the jaw in full (its sulcus is on the lower gum), the upper's stay on the skull,
+  blending into the skin's rim, which the jaw moves only in part (a hinge falls off up
+  the face). Lower teeth and lower lip follow the same jaw;
 - **the lips meet, never pass** (:func:`press`): where the upper lip's free edge would
-  reach past the lower's (measured along the mouth's vertical), both are pushed apart to
-  meet halfway, so pressing flattens them (AU24) and a closed mouth stays closed;
-- **the lips never pass through the teeth** (:func:`keep_off_teeth`): every vertex inside
-  a crown or nearer than :data:`TEETH_CLEARANCE` is moved out along the crowns' distance
-  gradient (:meth:`facerender.face.parts.teeth.Dentition.distance`; the lower set where
-  the jaw has it).
+  reach past the lower's (along the mouth's vertical), both move back to meet halfway, so
+  pressing flattens them (AU24) and a closed mouth stays closed;
+- **the lips never pass through the teeth** (:func:`keep_off_teeth`): a vertex within the
+  teeth's envelope (crowns and gums, :meth:`~facerender.face.parts.teeth.Dentition.push_out`)
+  moves straight out of the mouth until it is :data:`TEETH_CLEARANCE` outside; the pushes
+  spread over a few neighbouring rows and the test runs again.
 
 Notes
 -----
@@ -43,12 +42,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...skin.bspline import basis_matrix, knot_vector
 from ...skin.tessellate import surface_basis
-from ...skin.trim import curve_points, curve_tangents
+from ...skin.trim import curve_points
 from ..geometry import MeshShape
 from .base import Frame, Part
 from .jaw import jaw_motion
+from .rim import RimSurface
 
 __all__ = ["LipsPart", "press", "keep_off_teeth", "ALONG", "ACROSS", "PROFILE", "TEETH_CLEARANCE"]
 
@@ -75,16 +74,6 @@ PRESS_TOLERANCE, PRESS_ROUNDS = 1e-12, 8
 RIDE = (0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 1.0, 1.0)
 
 
-def _frames(R, dR, Su, Sv, side):
-    """Unit T (along s), D (into the opening), N (the skin's outward normal)."""
-    N = np.cross(Sv, Su)
-    N /= np.maximum(np.linalg.norm(N, axis=-1, keepdims=True), 1e-300)
-    T = dR - (dR * N).sum(-1, keepdims=True) * N
-    T /= np.maximum(np.linalg.norm(T, axis=-1, keepdims=True), 1e-300)
-    D = side[:, None, None] * np.cross(N, T)
-    return T, D, N
-
-
 class LipsPart(Part):
     """Both lips, one mesh (the upper lip's vertices first).
 
@@ -105,34 +94,21 @@ class LipsPart(Part):
         (self.hole,) = [h for h in mask.holes if h.name == "mouth"]
         s = 0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, ALONG))  # denser at the corners
         self.s = s
-        t = self._rim_parameters(s)  # (2, S): upper, lower
-        uv = curve_points(self.hole.points, t.ravel(), self.hole.order)
-        duv = curve_tangents(self.hole.points, t.ravel(), self.hole.order)
-        # d/ds along each lip: the upper lip runs the curve backwards (t from 1 to 1/2)
-        duv *= np.repeat([-1.0, 1.0], ALONG)[:, None]
-        self._duv = duv.reshape(2, ALONG, 2)
-        # the rims' basis rows (surface, d/du, d/dv) stacked, dense on the columns they
-        # use: one small product a frame
-        stacked = np.vstack([m.toarray() for m in surface_basis(mask, uv)])
-        self._cols = np.flatnonzero(np.abs(stacked).sum(axis=0))
-        self._basis = np.ascontiguousarray(stacked[:, self._cols])
-        self._side = np.array([1.0, -1.0])  # D = side * N x T points into the opening
-        knots = knot_vector(PROFILE)
-        self._w = np.linspace(0.0, 1.0, ACROSS)
-        self._Nw = basis_matrix(knots, self._w)  # (W, K)
-        R, T, D, N = self._rim(mask.control_points)
-        Q = _rest_profiles(R, T, D, N, s, dentition, self._Nw)  # (2, S, K, 3)
-        rel = Q - R[:, :, None]
-        self._offsets = np.stack([(rel * T[:, :, None]).sum(-1), (rel * D[:, :, None]).sum(-1),
-                                  (rel * N[:, :, None]).sum(-1)], axis=-1)  # (2, S, K, 3)
-        self._offsets[:, :, 0] = 0.0  # Q_0 is the rim itself
+        # the upper lip runs the curve backwards (t from 1 to 1/2); D = side * N x T
+        # points into the opening: down from the upper rim, up from the lower
+        self.rim = RimSurface(mask, self.hole, self._rim_parameters(s), along=(-1.0, 1.0), side=(1.0, -1.0),
+                              profile=PROFILE, across=ACROSS)
+        self._side = np.array([1.0, -1.0])
+        self._w, self._Nw = self.rim.w, self.rim.Nw
+        rest = self.rim.frames(mask.control_points)
+        self.rim.fit(_rest_profiles(*rest, s, dentition, self._Nw), rest)  # (2, S, K, 3)
         self._faces = self._topology()
         self._uv = np.stack(np.meshgrid(s, self._w, indexing="ij"), -1).reshape(-1, 2)
         self._uv = np.concatenate([self._uv, self._uv])
         # press: the weight with which each row across follows the free edge
-        rest = self._surface(R, T, D, N)
-        e = self._vertical(T, N)
-        reach = (rest * e[None, :, None, :]).sum(axis=-1)
+        X = self.rim.surface(rest)
+        e = self._vertical(rest[1], rest[3])
+        reach = (X * e[None, :, None, :]).sum(axis=-1)
         edge = np.array([np.argmax(reach[0].mean(0)), np.argmin(reach[1].mean(0))])
         self._edge = edge
         # smoothstep up from the rim to the edge, and down again to the sulcus (on the gum)
@@ -141,8 +117,8 @@ class LipsPart(Part):
         ramp = np.clip(ramp, 0.0, 1.0)
         self._follow = ramp * ramp * (3 - 2 * ramp)  # (2, W)
         # how much each row across rides the lip's bone (jaw or skull): the profile's
-        # weights RIDE, through its basis
-        # (and not at the corners, where both lips close on the skin's corner)
+        # weights RIDE, through its basis (and not at the corners, where both lips close
+        # on the skin's corner)
         corner = np.minimum(1.0, 3.0 * np.sin(np.pi * s))  # 0 at the corners, 1 from a sixth in
         self._ride = np.clip(self._Nw @ np.asarray(RIDE), 0.0, 1.0)[None, :] * corner[:, None]
 
@@ -174,16 +150,11 @@ class LipsPart(Part):
 
     # -- per frame -------------------------------------------------------------------
     def _rim(self, control_points):
-        flat = np.asarray(control_points, np.float64).reshape(-1, 3)[self._cols]
-        R, Su, Sv = (self._basis @ flat).reshape(3, 2, ALONG, 3)
-        dR = Su * self._duv[..., :1] + Sv * self._duv[..., 1:]
-        T, D, N = _frames(R, dR, Su, Sv, self._side)
-        return R, T, D, N
+        """(R, T, D, N), each (2, S, 3): the lips' rims and frames (:class:`RimSurface`)."""
+        return self.rim.frames(control_points)
 
-    def _surface(self, R, T, D, N, offsets=None):
-        o = self._offsets if offsets is None else offsets
-        Q = R[:, :, None] + o[..., :1] * T[:, :, None] + o[..., 1:2] * D[:, :, None] + o[..., 2:] * N[:, :, None]
-        return np.matmul(self._Nw, Q)  # (W, K) @ (2, S, K, 3): the profiles across
+    def _surface(self, R, T, D, N):
+        return self.rim.surface((R, T, D, N))
 
     @staticmethod
     def _vertical(T, N):
@@ -369,7 +340,7 @@ def _rest_profiles(R, T, D, N, s, dentition, Nw):
     # shift the edge's control points until the upper curve's lowest point (the lower's
     # highest) lies there
     for _ in range(8):
-        curve = np.einsum("wk,lskd->lswd", Nw, out)
+        curve = np.matmul(Nw, out)
         out[0, :, 3:6, 2] += (z_c - REST_OVERLAP * t - curve[0, :, :, 2].min(1))[:, None]
         out[1, :, 3:6, 2] += (z_c + REST_OVERLAP * t - curve[1, :, :, 2].max(1))[:, None]
     return out

@@ -1,0 +1,114 @@
+"""Surfaces tied to an opening's rim: the lips on the mouth's, the alar rims on the nostrils'.
+
+A rim surface is a patch ``X(s, w)`` hung on a trimming curve of the mask (SPEC.md section 9:
+"their own patches tied to the mask with C0"). ``s`` runs along the rim, ``w`` across the
+surface from the rim (w = 0) inward. Across, it is a clamped cubic B-spline (The NURBS
+Book A3.1) of control points given in the rim's moving frame,
+
+    Q_0(s) = rim(s)                                      (this frame's mask: C0, exactly)
+    Q_k(s) = rim(s) + a_k(s) T(s) + b_k(s) D(s) + c_k(s) N(s),   k >= 1
+
+with T along the rim, N the skin's outward normal there and D = across the rim into the
+opening. The offsets (a, b, c) are fixed per mask (sculpted at rest, :meth:`RimSurface.rest`
+then :meth:`RimSurface.fit`); the frame moves with the skin, so every AU that moves the
+mask round the opening carries, stretches and turns the surface with it.
+
+Notes
+-----
+=============  ==============================================================
+quantity       unit / convention
+=============  ==============================================================
+positions      mask units; x = face's left, y = depth (+y into the head), z = up
+layout         (G, S, ...): G groups of S samples along the rim (the lips: upper,
+               lower), then W across
+=============  ==============================================================
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...skin.bspline import basis_matrix, knot_vector
+from ...skin.tessellate import surface_basis
+from ...skin.trim import curve_points, curve_tangents
+
+__all__ = ["RimSurface", "rim_frames"]
+
+
+def rim_frames(R, dR, Su, Sv, side):
+    """Unit T (along s), D (into the opening: ``side * N x T``) and N (the skin's outward
+    normal, ``S_v x S_u`` as :meth:`~facerender.skin.tessellate.SkinMesh.evaluate`'s), all
+    (G, S, 3), from the rim ``R``, its derivative along s ``dR`` and the surface's partials."""
+    N = np.cross(Sv, Su)
+    N /= np.maximum(np.linalg.norm(N, axis=-1, keepdims=True), 1e-300)
+    T = dR - (dR * N).sum(-1, keepdims=True) * N
+    T /= np.maximum(np.linalg.norm(T, axis=-1, keepdims=True), 1e-300)
+    D = np.asarray(side, np.float64).reshape(-1, 1, 1) * np.cross(N, T)
+    return T, D, N
+
+
+class RimSurface:
+    """The rim frames and the profile across, on one trimming curve of a mask.
+
+    Parameters
+    ----------
+    mask : facerender.skin.SplinePatch
+    hole : facerender.skin.TrimCurve
+    t : (G, S) float64
+        The curve parameters of the samples along the rim, per group.
+    along : (G,) float
+        +1 where s runs with the curve's t, -1 where against it.
+    side : (G,) float
+        +1 or -1: the sign that makes ``side * N x T`` point into the opening.
+    profile : int
+        Control points across (K).
+    across : int
+        Samples across (W).
+    """
+
+    def __init__(self, mask, hole, t, along, side, profile: int, across: int):
+        t = np.asarray(t, np.float64)
+        self.shape = t.shape
+        uv = curve_points(hole.points, t.ravel(), hole.order)
+        duv = curve_tangents(hole.points, t.ravel(), hole.order).reshape(*t.shape, 2)
+        self._duv = duv * np.asarray(along, np.float64).reshape(-1, 1, 1)
+        self._side = np.asarray(side, np.float64)
+        # the rims' basis rows (surface, d/du, d/dv) stacked, dense on the columns they
+        # use: one small product a frame
+        stacked = np.vstack([m.toarray() for m in surface_basis(mask, uv)])
+        self._cols = np.flatnonzero(np.abs(stacked).sum(axis=0))
+        self._basis = np.ascontiguousarray(stacked[:, self._cols])
+        self.w = np.linspace(0.0, 1.0, across)
+        self.Nw = basis_matrix(knot_vector(profile), self.w)  # (W, K)
+        self.offsets = np.zeros((*t.shape, profile, 3))
+
+    def frames(self, control_points):
+        """(R, T, D, N), each (G, S, 3): the rim and its frame on ``control_points``
+        ((R, C, 3) or flat (R*C, 3))."""
+        flat = np.asarray(control_points, np.float64).reshape(-1, 3)[self._cols]
+        R, Su, Sv = (self._basis @ flat).reshape(3, *self.shape, 3)
+        dR = Su * self._duv[..., :1] + Sv * self._duv[..., 1:]
+        return (R, *rim_frames(R, dR, Su, Sv, self._side))
+
+    def fit(self, Q: np.ndarray, frames) -> None:
+        """Take the control points ``Q`` (G, S, K, 3), sculpted on the rest mask whose
+        ``frames`` are given, as the offsets in the rim's frame (Q_0 is the rim itself)."""
+        R, T, D, N = frames
+        rel = Q - R[:, :, None]
+        self.offsets = np.stack([(rel * T[:, :, None]).sum(-1), (rel * D[:, :, None]).sum(-1),
+                                 (rel * N[:, :, None]).sum(-1)], axis=-1)
+        self.offsets[:, :, 0] = 0.0
+
+    def controls(self, frames) -> np.ndarray:
+        """(G, S, K, 3): the control points across on a frame's rim."""
+        R, T, D, N = frames
+        o = self.offsets
+        return R[:, :, None] + o[..., :1] * T[:, :, None] + o[..., 1:2] * D[:, :, None] + o[..., 2:] * N[:, :, None]
+
+    def surface(self, frames) -> np.ndarray:
+        """(G, S, W, 3): the surface on a frame's rim."""
+        return self.curve(self.controls(frames))
+
+    def curve(self, Q: np.ndarray) -> np.ndarray:
+        """(G, S, W, 3): the profiles across of control points ``Q`` (G, S, K, 3)."""
+        return np.matmul(self.Nw, Q)
