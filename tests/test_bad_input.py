@@ -17,6 +17,8 @@ import time
 import numpy as np
 import pytest
 
+from facerender.files.rig import load_rig
+
 from facerender.cli import main as cli_main
 from facerender.files.rig import load_rig
 from facerender.paths import data_dir

@@ -59,7 +59,7 @@ def test_blendshapes_only_where_a_zipper_moves_a_part(face, asset):
     labels = {face.rig.zipper(k).label for k in face.rig.zipper_keys()}
     assert {name for name, part in moved if part == "skin"} == labels
     # the tag rides on the left lip corner: AU12L moves it, the brows do not
-    brows = {f"AU{n}{side}" for n in (1, 2, 4) for side in "LR"}
+    brows = {f"AU{n}{s}" for n in (1, 2, 4) for s in "LR"}
     assert ("AU12L", "tag") in moved and not any(part == "tag" and name in brows for name, part in moved)
     assert not any(part.startswith("eye") for _, part in moved)
     # the dark cups behind the openings hang from the posed rims (the mouth's from the

@@ -210,8 +210,9 @@ class TestTeeth:
 
     def test_the_lower_lip_rides_the_same_jaw(self, face):
         """The lower lip's mucosa (its sulcus row, on the lower gum) moves exactly as the
-        lower teeth do; the upper lip's stays with the skull."""
-        jaw = jaw_aus(face)[-1]
+        lower teeth do; the upper lip's stays with the skull (AU26: a hinge alone; 27 also
+        pulls the cheeks)."""
+        jaw = jaw_aus(face)[0]
         shape, rest = face.shape(jaw), face.shape(None)
         R, t = jaw_motion(Frame(shape.pose, shape.control_points, {}), face.mask.control_points)
         X, X0 = lips_of(shape), lips_of(rest)

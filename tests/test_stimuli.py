@@ -11,6 +11,7 @@ import pytest
 from PIL import Image
 
 from facerender.cli import main
+from facerender.files.rig import load_rig
 from facerender.render.exr import read_exr
 from facerender.stimuli.run import render_design
 
@@ -26,8 +27,8 @@ DESIGN = """
     sides = ["L", "R"]
     views = ["front", "left"]
     """
-#: One column per AU of the rig, by number (the appendix's, then the lips').
-AU_COLUMNS = ["AU1", "AU2", "AU4", "AU12", "AU18", "AU22", "AU23", "AU24", "AU25", "AU28"]
+#: The catalog's columns: one per AU of the rig, in its order (docs/stimuli.md).
+AU_COLUMNS = load_rig().au_names()
 COLUMNS = ["file", "exr", "sidecar", "kind", "expression", "facs", *AU_COLUMNS, "side", "intensity",
            "view", "yaw", "scene", "identity", "seed", "settings_hash", "frames"]
 

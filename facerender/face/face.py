@@ -155,7 +155,8 @@ class Face:
         if pose is None or isinstance(pose, str):
             pose = self.pose(pose)
         with np.errstate(all="ignore"):  # overflow is caught below, by what it gives
-            frame = Frame(dict(pose), self.rig.control_points(pose), {})
+            joints = self.rig.joints(pose) if hasattr(self.rig, "joints") else {}
+            frame = Frame(dict(pose), self.rig.control_points(pose), {}, joints)
             self._check(pose, check_finite, frame.control_points, "the control points", bound=MAX_GEOMETRY)
             for part in self.parts:
                 frame.shapes[part.name] = part.shape(frame)

@@ -28,6 +28,9 @@ class Frame:
         The mask's control points moved by the rig for ``pose``.
     shapes : dict {part name: shape}
         The parts shaped so far this frame, in the face's order.
+    joints : dict {name: facerender.muscles.JointPose}
+        How the rig's joints stand (``"jaw"``, turned by AU26 and AU27): a rigid part
+        that rides one (the lower teeth) moves its rest points with ``joints["jaw"].apply``.
     memo : dict
         Values several parts derive from this frame and share (the jaw's motion,
         :func:`facerender.face.parts.jaw.jaw_motion`), computed by the first that asks.
@@ -36,6 +39,7 @@ class Frame:
     pose: dict
     control_points: np.ndarray
     shapes: dict
+    joints: dict = field(default_factory=dict)
     memo: dict = field(default_factory=dict)
 
 

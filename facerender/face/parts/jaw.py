@@ -1,14 +1,15 @@
 """The jaw's rigid motion in a frame: what the lower teeth, the lower gums and the tongue ride.
 
 The mandible is one bone, so everything on it moves rigidly. The jaw Action Units (26 jaw
-drop, 27 mouth stretch: a hinge affector, SPEC.md section 9) move the mask's jaw line; the
-lower dentition takes the rigid motion that carries the jaw line's rest control points
-(:data:`JAW_POINTS`) onto their posed positions with the least squared error (Kabsch 1976;
-:func:`facerender.fit.umeyama` with the scale held at 1). A hinge rotates those points
-about its axis, and the fit returns exactly that rotation; whatever else moves the jaw line
-(a conformed mask's own AUs, a hand-made rig) carries the teeth the same way. The lower lip
-hangs on the mask's lower rim (:mod:`facerender.face.parts.lips`), which the same control
-points move: lip and teeth follow one jaw.
+drop, 27 mouth stretch) turn the mask's chin and jaw line with a hinge (SPEC.md section 9;
+:class:`facerender.muscles.Hinge`), and the rig says how its joint stands
+(:meth:`facerender.muscles.Rig.joints`, ``frame.joints["jaw"]``): the lower dentition
+turns with it, by the angle the chin's points (weight 1) turn. A rig without a jaw joint
+that still moves the jaw line (plain muscles, a hand-made rig) carries the teeth by the
+rigid motion that takes the jaw line's rest control points (:data:`JAW_POINTS`) onto their
+posed ones with the least squared error (Kabsch 1976; :func:`facerender.fit.umeyama` with
+the scale held at 1). The lower lip hangs on the mask's lower rim and rides the same jaw
+inside (:mod:`facerender.face.parts.lips`): lip and teeth follow one jaw.
 
 Notes
 -----
@@ -44,10 +45,26 @@ def jaw_points(shape) -> np.ndarray:
     return np.array([(rows - 1) * cols + c for c in range(cols) if abs(c - (cols - 1) / 2) > 2])
 
 
+def _turn(pivot, axis, angle) -> tuple[np.ndarray, np.ndarray]:
+    """(R, t) of the turn by ``angle`` radians about the line through ``pivot`` along the
+    unit ``axis`` (Rodrigues' formula as a matrix); the identity exactly at angle 0."""
+    if angle == 0.0:
+        return np.eye(3), np.zeros(3)
+    k = np.asarray(axis, np.float64)
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    R = np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)
+    p = np.asarray(pivot, np.float64)
+    return R, p - R @ p
+
+
 def jaw_motion(frame, rest: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(R (3, 3), t (3,)): the jaw's rigid motion in ``frame`` (a :class:`~.base.Frame`),
-    from the mask's ``rest`` control points (R, C, 3); exactly the identity when the jaw
-    line has not moved. Computed once a frame (``frame.memo``) for every part that asks.
+    """(R (3, 3), t (3,)): the jaw's rigid motion in ``frame`` (a :class:`~.base.Frame`).
+
+    The rig's joint ``"jaw"`` where it has one (``frame.joints``: its hinge, the turn its
+    points of weight 1, the chin, take; :meth:`facerender.muscles.Rig.joints`), else the
+    rigid fit of the jaw line from the mask's ``rest`` control points (R, C, 3) to the
+    frame's; exactly the identity when the jaw has not moved. Computed once a frame
+    (``frame.memo``) for every part that asks.
 
     >>> import numpy as np
     >>> from facerender.face.parts.base import Frame
@@ -61,6 +78,11 @@ def jaw_motion(frame, rest: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     memo = frame.memo.get("jaw")
     if memo is not None:
         return memo
+    joint = frame.joints.get("jaw")
+    if joint is not None:  # the rig's hinge: the very turn the skin's jaw points take
+        out = _turn(joint.pivot, joint.axis, joint.angle)
+        frame.memo["jaw"] = out
+        return out
     idx = jaw_points(rest.shape[:2])
     a = np.asarray(rest, np.float64).reshape(-1, 3)[idx]
     b = np.asarray(frame.control_points, np.float64).reshape(-1, 3)[idx]

@@ -44,6 +44,7 @@ import numpy as np
 
 from ...skin.tessellate import surface_basis
 from ...skin.trim import curve_points
+from ...muscles.model import rotate
 from ..geometry import MeshShape
 from .base import Frame, Part
 from .jaw import jaw_motion
@@ -166,7 +167,7 @@ class LipsPart(Part):
         jaw = jaw_motion(frame, self.mask.control_points)
         R, T, D, N = self._rim(frame.control_points)
         X = self._surface(R, T, D, N)
-        skull, mandible = _split_jaw(self.mask.control_points, frame.control_points, jaw)
+        skull, mandible = _split_jaw(self.mask.control_points, frame.control_points, jaw, frame.joints.get("jaw"))
         if skull is not None:
             # the lips' inner parts ride their bones: the lower on the jaw, the upper on
             # the skull, blending from the skin's rim (w = 0, exactly on the mask)
@@ -212,23 +213,34 @@ class LipsPart(Part):
         return np.concatenate([upper, lower[1:-1]])
 
 
-def _split_jaw(rest: np.ndarray, posed: np.ndarray, jaw):
+def _split_jaw(rest: np.ndarray, posed: np.ndarray, jaw, joint=None):
     """The grid with the jaw's share of every point's motion taken out, and with the
     jaw's motion made whole: ``(skull, mandible)`` (R*C, 3) each, or ``(None, None)`` when
     the jaw has not moved.
 
-    A point's share ``f`` is how far it went along the jaw's own displacement there
-    (``J(p0) - p0``, clipped to [0, 1]): 1 on the jaw line, less where a hinge falls off
-    (the lips, the cheeks). The mandible grid moves every point by the jaw in full; the
-    skull grid moves none by it. Both keep what other AUs did to the point. A surface on
-    the mandible grid is the rest surface carried by the jaw (the basis is affine), so the
-    lower lip's inside rides the jaw exactly as the lower teeth do.
+    With the rig's ``joint`` (a :class:`facerender.muscles.JointPose`), a point's share is
+    the angle it turned about the joint's axis (clipped to [0, the joint's angle]): the
+    skull grid turns it back by that, the mandible grid on by the rest, so a hinge's
+    fall-off (the lips, the cheeks) is undone exactly. Without one, ``jaw`` = (R, t) gives
+    each point's share as how far it went along the jaw's own displacement there. Both
+    grids keep what other AUs did to the point. A surface on the mandible grid is then the
+    rest surface carried by the jaw, so the lower lip's inside rides the jaw as the lower
+    teeth do.
     """
     R, t = jaw
     if np.array_equal(R, np.eye(3)) and not t.any():
         return None, None
     p0 = np.asarray(rest, np.float64).reshape(-1, 3)
     p = np.asarray(posed, np.float64).reshape(-1, 3)
+    if joint is not None and joint.angle != 0.0:
+        k, c = np.asarray(joint.axis, np.float64), np.asarray(joint.pivot, np.float64)
+        q0, q = p0 - c, p - c
+        q0 = q0 - (q0 @ k)[:, None] * k
+        q = q - (q @ k)[:, None] * k
+        turned = np.arctan2((np.cross(q0, q) @ k), (q0 * q).sum(axis=1))
+        lo, hi = sorted((0.0, joint.angle))
+        turned = np.clip(turned, lo, hi)
+        return rotate(p, c, k, -turned), rotate(p, c, k, joint.angle - turned)
     dj = p0 @ R.T + t - p0
     nj = (dj * dj).sum(axis=1)
     share = np.clip((((p - p0) * dj).sum(axis=1)) / np.where(nj > 1e-18, nj, np.inf), 0.0, 1.0)
