@@ -32,7 +32,7 @@ def _mouth_clearance(face, rig, levels) -> tuple[float, str, int]:
     worst, where = np.inf, None
     for expr in poses:
         shape = face.shape(expr)
-        jaw = jaw_motion(Frame(shape.pose, shape.control_points, {}), rig.mask.control_points)
+        jaw = jaw_motion(Frame(shape.pose, shape.control_points, {}, rig.joints(shape.pose)), rig.mask.control_points)
         m = shape["lips"]
         p, f = np.asarray(m.positions, np.float64), m.faces
         a, b, c = p[f[:, 0]], p[f[:, 1]], p[f[:, 2]]
@@ -62,7 +62,7 @@ def main(repeat: int = 100):
     wholes, parts = [], []
     for expr in exprs:
         pose = face.pose(expr)
-        frame = Frame(dict(pose), rig.control_points(pose), {})
+        frame = Frame(dict(pose), rig.control_points(pose), {}, rig.joints(pose))
         row = []
         for part in face.parts:
             row.append(median_ms(lambda: part.shape(frame), repeat))

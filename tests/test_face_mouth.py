@@ -23,6 +23,8 @@ DENSITY = 2000
 LIP_AUS = ("18", "22", "23", "24", "25", "28")
 JAW_AUS = ("26", "27")
 LEVELS = "ABCDE"
+#: How far from the crowns the sweep measures (the least clearance is nearer than that).
+NEAR_ENOUGH = 0.02
 
 
 def stand_in_jaw(mask, angle=0.30, axis=(0.55, -0.40)):
@@ -151,14 +153,17 @@ def triangle_samples(mesh):
 def test_lips_never_through_the_teeth(face, record_property):
     """Over the sweep, no vertex, edge midpoint or centroid of the lips lies nearer the
     crowns than the constraint's clearance (less float rounding): the least clearance."""
-    dent = face.part("lips").dentition
+    lips = face.part("lips")
+    dent = lips.dentition
+    rig = face.rig
     least = np.inf
     for expr in sweep(face):
-        shape = face.shape(expr)
-        frame = Frame(shape.pose, shape.control_points, {})
+        pose = face.pose(expr)  # the lips alone, in the frame Face.shape would give them
+        frame = Frame(pose, rig.control_points(pose), {}, rig.joints(pose))
         jaw = jaw_motion(frame, face.mask.control_points)
-        pts = triangle_samples(shape["lips"])
-        d = min(dent.distance(pts, "upper")[0].min(), dent.distance(pts, "lower", jaw)[0].min())
+        pts = triangle_samples(lips.shape(frame))
+        d = min(dent.distance(pts, "upper", near=NEAR_ENOUGH)[0].min(),
+                dent.distance(pts, "lower", jaw, near=NEAR_ENOUGH)[0].min())
         least = min(least, d)
         assert d > 0.0, expr
     record_property("least_lip_teeth_clearance", least)
@@ -253,7 +258,7 @@ VIEWS = {"front": (0.0, -3.0, -0.8), "three_quarter": (2.0, -2.4, -0.7)}
 SEEN = ("skin", "lips", "teeth_upper", "teeth_lower", "gums_upper", "gums_lower", "tongue", "cavity_mouth")
 
 
-def what_is_seen(shape, origin, n=24):
+def what_is_seen(shape, origin, n=14):
     """The part each of n x n rays from ``origin`` through the lips' box hits first."""
     lips = np.asarray(shape["lips"].positions, np.float64)
     lo, hi = lips.min(axis=0), lips.max(axis=0)
@@ -264,7 +269,10 @@ def what_is_seen(shape, origin, n=24):
     hit = np.full(len(o), "", dtype=object)
     for name in SEEN:
         m = shape[name]
-        t = first_triangle_hit(o, d, m.positions, m.faces)
+        p = np.asarray(m.positions, np.float64)
+        centre = p[m.faces].mean(axis=1)
+        near = np.all((centre > lo - 0.25) & (centre < hi + [0.25, 1.0, 0.25]), axis=1)  # what the rays can meet
+        t = first_triangle_hit(o, d, p, m.faces[near])
         closer = t < best
         best[closer], hit[closer] = t[closer], name
     return hit

@@ -41,7 +41,7 @@ CAVITY_ALBEDO = (0.02, 0.012, 0.012)
 #: tongue (pink, wet). Plain looks to tell the parts apart; a film look may replace them.
 MOUTH = {
     "lip": {"kd": [0.55, 0.25, 0.24], "ks": [0.08, 0.08, 0.08], "exponent": 30.0},
-    "teeth": {"kd": [0.78, 0.74, 0.64], "ks": [0.15, 0.15, 0.15], "exponent": 60.0},
+    "teeth": {"kd": [0.86, 0.83, 0.74], "ks": [0.10, 0.10, 0.10], "exponent": 60.0},
     "gums": {"kd": [0.62, 0.28, 0.30], "ks": [0.10, 0.10, 0.10], "exponent": 40.0},
     "tongue": {"kd": [0.58, 0.26, 0.26], "ks": [0.12, 0.12, 0.12], "exponent": 35.0},
 }

@@ -48,7 +48,7 @@ from ...muscles.model import rotate
 from ..geometry import MeshShape
 from .base import Frame, Part
 from .jaw import jaw_motion
-from .rim import RimSurface
+from .rim import RimSurface, cross
 
 __all__ = ["LipsPart", "press", "keep_off_teeth", "ALONG", "ACROSS", "PROFILE", "TEETH_CLEARANCE"]
 
@@ -69,10 +69,12 @@ STOMION = 0.44
 REST_OVERLAP = 0.002
 #: :func:`press` meets the lips to this (mask units), in at most this many rounds.
 PRESS_TOLERANCE, PRESS_ROUNDS = 1e-12, 8
-#: Per profile control point, how much it rides the lip's bone instead of the skin: the
-#: rim none (it is the mask's), the vermilion partly, the free edge and the mucosa fully
-#: (the lower lip's sulcus is on the lower gum, the upper's on the upper).
-RIDE = (0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 1.0, 1.0)
+#: Per lip and profile control point, how much it rides the lip's bone instead of the skin:
+#: the rim none (it is the mask's), the vermilion partly (the lower lip's nearly all: the
+#: mandible carries it, and the skin at its border stretches), the free edge and the mucosa
+#: fully (the lower lip's sulcus is on the lower gum, the upper's on the upper).
+RIDE = ((0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 1.0, 1.0),  # the upper lip: on the skull
+        (0.0, 0.7, 0.95, 1.0, 1.0, 1.0, 1.0, 1.0))  # the lower: on the jaw, its red too (the skin stretches)
 
 
 class LipsPart(Part):
@@ -121,7 +123,7 @@ class LipsPart(Part):
         # weights RIDE, through its basis (and not at the corners, where both lips close
         # on the skin's corner)
         corner = np.minimum(1.0, 3.0 * np.sin(np.pi * s))  # 0 at the corners, 1 from a sixth in
-        self._ride = np.clip(self._Nw @ np.asarray(RIDE), 0.0, 1.0)[None, :] * corner[:, None]
+        self._ride = np.clip(np.asarray(RIDE) @ self._Nw.T, 0.0, 1.0)[:, None, :] * corner[None, :, None]
 
     # -- fixed per mask --------------------------------------------------------------
     def _rim_parameters(self, s):
@@ -160,7 +162,7 @@ class LipsPart(Part):
     @staticmethod
     def _vertical(T, N):
         """(S, 3): the mouth's downward vertical at each s (N x T averaged over the lips)."""
-        e = np.cross(N.sum(0), T.sum(0))
+        e = cross(N.sum(0), T.sum(0))
         return e / np.maximum(np.linalg.norm(e, axis=-1, keepdims=True), 1e-300)
 
     def shape(self, frame: Frame) -> MeshShape:
@@ -173,7 +175,7 @@ class LipsPart(Part):
             # the skull, blending from the skin's rim (w = 0, exactly on the mask)
             for lip, grid in ((0, skull), (1, mandible)):
                 alt = self._surface(*self._rim(grid))[lip]
-                X[lip] += self._ride[:, :, None] * (alt - X[lip])
+                X[lip] += self._ride[lip][:, :, None] * (alt - X[lip])
         press(X, self._vertical(T, N), self._follow)
         flat = X.reshape(-1, 3)
         before = flat.copy()
@@ -191,7 +193,7 @@ class LipsPart(Part):
     def _normals(self, X, N):
         dS = np.gradient(X, axis=1)
         dW = np.gradient(X, axis=2)
-        n = np.cross(dW, dS) * self._side[:, None, None, None] * -1.0
+        n = cross(dW, dS) * self._side[:, None, None, None] * -1.0
         norm = np.linalg.norm(n, axis=-1, keepdims=True)
         fallback = np.broadcast_to(N[:, :, None], n.shape)  # where the lip collapses: the skin's
         tiny = norm < 1e-12
@@ -237,7 +239,7 @@ def _split_jaw(rest: np.ndarray, posed: np.ndarray, jaw, joint=None):
         q0, q = p0 - c, p - c
         q0 = q0 - (q0 @ k)[:, None] * k
         q = q - (q @ k)[:, None] * k
-        turned = np.arctan2((np.cross(q0, q) @ k), (q0 * q).sum(axis=1))
+        turned = np.arctan2((cross(q0, q) @ k), (q0 * q).sum(axis=1))
         lo, hi = sorted((0.0, joint.angle))
         turned = np.clip(turned, lo, hi)
         return rotate(p, c, k, -turned), rotate(p, c, k, joint.angle - turned)

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..geometry import MeshShape
 from .base import Frame, Part
-from .rim import RimSurface
+from .rim import RimSurface, cross
 
 __all__ = ["AlaPart", "ala_parts", "ALONG", "ACROSS"]
 
@@ -79,8 +79,8 @@ class AlaPart(Part):
         faces = np.concatenate([np.stack([a, b, b + 1], 1), np.stack([a, b + 1, a + 1], 1)]).astype(np.int32)
         shape = self._shape(rest)
         p, n = shape
-        cross = np.cross(p[faces[:, 1]] - p[faces[:, 0]], p[faces[:, 2]] - p[faces[:, 0]])
-        if (cross * n[faces].mean(axis=1)).sum() < 0:
+        area = cross(p[faces[:, 1]] - p[faces[:, 0]], p[faces[:, 2]] - p[faces[:, 0]])
+        if (area * n[faces].mean(axis=1)).sum() < 0:
             faces = np.ascontiguousarray(faces[:, ::-1])
         self._faces = faces
         self._uv = np.stack(np.meshgrid(t[0], self.rim.w, indexing="ij"), -1).reshape(-1, 2)
@@ -93,7 +93,7 @@ class AlaPart(Part):
         X = self.rim.curve(Q)[0]  # (S, W, 3)
         dS = np.roll(X, -1, axis=0) - np.roll(X, 1, axis=0)
         dW = np.gradient(X, axis=1)
-        n = np.cross(dS, dW)
+        n = cross(dS, dW)
         norm = np.linalg.norm(n, axis=-1, keepdims=True)
         fallback = np.broadcast_to(-frames[2][0][:, None], n.shape)  # at the closed top: along the axis
         n = np.where(norm < 1e-12, fallback, n / np.maximum(norm, 1e-300))

@@ -32,18 +32,28 @@ from ...skin.bspline import basis_matrix, knot_vector
 from ...skin.tessellate import surface_basis
 from ...skin.trim import curve_points, curve_tangents
 
-__all__ = ["RimSurface", "rim_frames"]
+__all__ = ["RimSurface", "rim_frames", "cross"]
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a x b`` over the last axis (3): ``np.cross`` without its axis shuffling, which
+    costs more than the products on arrays this small."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
 
 
 def rim_frames(R, dR, Su, Sv, side):
     """Unit T (along s), D (into the opening: ``side * N x T``) and N (the skin's outward
     normal, ``S_v x S_u`` as :meth:`~facerender.skin.tessellate.SkinMesh.evaluate`'s), all
     (G, S, 3), from the rim ``R``, its derivative along s ``dR`` and the surface's partials."""
-    N = np.cross(Sv, Su)
-    N /= np.maximum(np.linalg.norm(N, axis=-1, keepdims=True), 1e-300)
+    N = cross(Sv, Su)
+    N /= np.maximum(np.sqrt((N * N).sum(-1, keepdims=True)), 1e-300)
     T = dR - (dR * N).sum(-1, keepdims=True) * N
-    T /= np.maximum(np.linalg.norm(T, axis=-1, keepdims=True), 1e-300)
-    D = np.asarray(side, np.float64).reshape(-1, 1, 1) * np.cross(N, T)
+    T /= np.maximum(np.sqrt((T * T).sum(-1, keepdims=True)), 1e-300)
+    D = np.asarray(side, np.float64).reshape(-1, 1, 1) * cross(N, T)
     return T, D, N
 
 

@@ -154,12 +154,16 @@ class Dentition:
                                   reach, box)
         return self.__dict__[key]
 
-    def distance(self, points: np.ndarray, which: str, jaw=None, nearest: bool = False):
+    def distance(self, points: np.ndarray, which: str, jaw=None, nearest: bool = False, near: float = None):
         """Signed distance of ``points`` (M, 3) to the nearest crown of the ``which`` set
         ("upper" or "lower", the latter moved by ``jaw`` = (R, t)), and its unit gradient
-        (M, 3). Far points (beyond every crown's bounding sphere by :data:`NEAR`) get +inf.
+        (M, 3). Far points (beyond every crown's bounding sphere by ``near``, default
+        :data:`NEAR`) get +inf.
         With ``nearest``, also the (M,) index of the nearest crown (-1 for far points)."""
         c, F, h, r, reach, box = self._stack(which)
+        if near is not None:  # a tighter reach than the one precomputed
+            reach = reach - NEAR + near
+            box = np.stack([box[0] + (NEAR - near), box[1] - (NEAR - near)])
         p = np.asarray(points, np.float64)
         if jaw is not None:
             R, t = jaw
