@@ -1,11 +1,17 @@
 """Pose -> every part's geometry, per part, at the default density.
 
-For a handful of expressions, the median time of each part's ``shape(frame)`` (the parts
-in the face's order, each seeing the ones before it; the lips' constraints, meeting each
-other and keeping off the teeth, run inside theirs) and of the whole ``Face.shape``. Then
-the lips' least clearance from the teeth over the sweep the tests make (every lip and jaw
-AU alone and in pairs at A-E): the analytic distance from every lip vertex, edge midpoint
-and triangle centroid to the nearest crown. Target for the whole face: 10 ms a pose.
+For a handful of expressions (lids, gaze, brows, lips, jaw), the median time of each
+part's ``shape(frame)`` (the parts in the face's order, each seeing the ones before it:
+the lids read the skin and the globes, the lips the teeth; their collision constraints
+run inside), and of the whole ``Face.shape``. Then the two collision constraints' least
+clearances over the sweeps the tests make, at this density:
+
+- the lids from the globes (every lid and gaze AU alone and in pairs at A-E): the exact
+  distance from each globe's centre to every lid triangle;
+- the lips from the teeth (every lip and jaw AU alone and in pairs at A-E): the analytic
+  distance from every lip vertex, edge midpoint and triangle centroid to the nearest crown.
+
+Target for the whole face: 10 ms a pose.
 """
 
 import itertools
@@ -15,9 +21,31 @@ import numpy as np
 
 from .timing import median_ms
 
-EXPRESSIONS = ("neutral", "12", "18", "25+26", "27", "23+24", "28")
-#: The mouth's Action Units the sweep takes (those the rig has).
+EXPRESSIONS = ("neutral", "1+2+5", "43", "61+63", "4+42", "L46", "12", "18", "25+26", "27", "23+24", "28")
+#: The mouth's Action Units the lips' sweep takes (those the rig has).
 MOUTH_AUS = ("18", "22", "23", "24", "25", "26", "27", "28")
+#: The mouth's parts (their share of a frame).
+MOUTH_PARTS = ("teeth_upper", "teeth_lower", "gums_upper", "gums_lower", "tongue", "lips", "cavity_mouth")
+
+
+def _clearance(face, rig, levels) -> tuple[float, str, int]:
+    """The least distance from any lid triangle to its globe, over the sweep."""
+    from facerender.face.geometry import point_triangle_distance
+    from facerender.face.parts.eyerig import GAZE_ACTIONS, LID_ACTIONS
+
+    names = [n[2:] for n in rig.au_names() if n in LID_ACTIONS or n in GAZE_ACTIONS]
+    pairs = [(k, k) for k in levels] + [(levels[0], levels[-1]), (levels[-1], levels[0])]
+    poses = [f"{n}{k}" for n in names for k in levels]
+    poses += [f"{a}{ka}+{b}{kb}" for a, b in itertools.combinations(names, 2) for ka, kb in pairs]
+    worst, where = np.inf, None
+    for expr in poses:
+        shape = face.shape(expr)
+        for g in rig.mask.eyes:
+            m = shape[f"lid_{g.name[-1]}"]
+            c = float(point_triangle_distance(g.center, m.positions, m.faces).min()) - g.radius
+            if c < worst:
+                worst, where = c, expr
+    return worst, where, len(poses)
 
 
 def _mouth_clearance(face, rig, levels) -> tuple[float, str, int]:
@@ -28,12 +56,14 @@ def _mouth_clearance(face, rig, levels) -> tuple[float, str, int]:
     names = [n for n in MOUTH_AUS if f"AU{n}" in rig.au_names()]
     poses = [f"{n}{k}" for k in levels for n in names]
     poses += [f"{a}{k}+{b}{k}" for k in levels for a, b in itertools.combinations(names, 2)]
-    dent = face.part("lips").dentition
+    lips = face.part("lips")
+    dent = lips.dentition
     worst, where = np.inf, None
     for expr in poses:
-        shape = face.shape(expr)
-        jaw = jaw_motion(Frame(shape.pose, shape.control_points, {}, rig.joints(shape.pose)), rig.mask.control_points)
-        m = shape["lips"]
+        pose = face.pose(expr)
+        frame = Frame(pose, rig.control_points(pose), {}, rig.joints(pose))
+        jaw = jaw_motion(frame, rig.mask.control_points)
+        m = lips.shape(frame)
         p, f = np.asarray(m.positions, np.float64), m.faces
         a, b, c = p[f[:, 0]], p[f[:, 1]], p[f[:, 2]]
         pts = np.concatenate([p, (a + b) / 2, (b + c) / 2, (c + a) / 2, (a + b + c) / 3])
@@ -55,11 +85,11 @@ def main(repeat: int = 100):
     print(f"default face: {len(face.parts)} parts, skin {face.skin.n_vertices} vertices "
           f"(built in {time.perf_counter() - t:.2f} s)")
     names = [p.name for p in face.parts]
-    exprs = [e for e in EXPRESSIONS if all(f"AU{n}" in rig.au_names() for n in e.replace("neutral", "").split("+")
-                                           if n)]
+    exprs = [e for e in EXPRESSIONS if all(f"AU{n.lstrip('LR')}" in rig.au_names()
+                                           for n in e.replace("neutral", "").split("+") if n)]
     print(f"{'expression':<10} " + " ".join(f"{n[:11]:>11}" for n in names) + f" {'Face.shape':>11}   "
           f"(median ms of {repeat})")
-    wholes, parts = [], []
+    wholes, rows = [], []
     for expr in exprs:
         pose = face.pose(expr)
         frame = Frame(dict(pose), rig.control_points(pose), {}, rig.joints(pose))
@@ -69,13 +99,16 @@ def main(repeat: int = 100):
             frame.shapes[part.name] = part.shape(frame)
         whole = median_ms(lambda: face.shape(pose), repeat)
         wholes.append(whole)
-        parts.append(row)
+        rows.append(row)
         print(f"{expr:<10} " + " ".join(f"{v:11.3f}" for v in row) + f" {whole:11.3f}")
-    mouth = [i for i, n in enumerate(names) if n in ("teeth_upper", "teeth_lower", "gums_upper", "gums_lower",
-                                                      "tongue", "lips", "cavity_mouth")]
-    share = float(np.median([sum(r[i] for i in mouth) for r in parts]))
+    mouth = [i for i, n in enumerate(names) if n in MOUTH_PARTS]
+    share = float(np.median([sum(r[i] for i in mouth) for r in rows]))
     print(f"pose -> every part (Face.shape): {np.median(wholes):.2f} ms/pose (median over expressions)  "
           f"[target <= 10 ms]; the mouth's parts {share:.2f} ms of it")
+    t = time.perf_counter()
+    worst, where, n = _clearance(face, rig, "ABCDE")
+    print(f"lids' least clearance from the globes over {n} poses (lid and gaze AUs alone and in pairs at A-E): "
+          f"{worst:.5f} mask units at {where} ({time.perf_counter() - t:.0f} s)")
     t = time.perf_counter()
     worst, where, n = _mouth_clearance(face, rig, "ABCDE")
     print(f"lips' least clearance from the teeth over {n} poses (lip and jaw AUs alone and in pairs at A-E): "

@@ -87,7 +87,7 @@ class TestAppendixFiles:
         # the appendix' four AUs (28 muscle files as printed), every chapter-3 AU, the jaw's hinges
         assert {f.name for f in files} >= {*THESIS_AUS, "AU1L.mus", "AU12R_3.mus", "au26.au", "AU26_0.hinge",
                                          "au23.au", "AU23_0.mus"}  # and the lips'
-        assert sum(f.suffix == ".au" for f in files) == 26
+        assert sum(f.suffix == ".au" for f in files) == 36  # 20 of the AUs issue, 10 of the eyes', 6 of the lips'
 
 
 class TestReferences:

@@ -121,7 +121,7 @@ def _mouth(name):
 
 
 #: material name -> builder(scene spec, the part's shape, variant) -> BSDF dict.
-MATERIALS = {"skin": _skin, "eye": _eye, "cavity": _cavity, **{name: _mouth(name) for name in MOUTH}}
+MATERIALS = {"skin": _skin, "lid": _skin, "eye": _eye, "cavity": _cavity, **{name: _mouth(name) for name in MOUTH}}
 
 
 def part_bsdf(material: str, spec, shape, variant: str) -> dict:

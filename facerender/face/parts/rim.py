@@ -1,6 +1,12 @@
-"""Surfaces tied to an opening's rim: the lips on the mouth's, the alar rims on the nostrils'.
+"""What lies at an opening's rim: the skin mesh's own edge round it, and surfaces tied to it.
 
-A rim surface is a patch ``X(s, w)`` hung on a trimming curve of the mask (SPEC.md section 9:
+**The skin's edge as a loop** (:func:`hole_loop`, :func:`boundary_loops`): a part that continues the skin at an opening (the lids at the eyes) takes this loop from
+the skin's shape of each frame, so the two meet without a crack on any tessellation
+(uniform or adaptive): the loop is found from the mesh's topology (the edges only one
+triangle uses) and computed once per tessellation.
+
+**Rim surfaces** (:class:`RimSurface`: the lips on the mouth's rim, the alar rims on the
+nostrils'): a patch ``X(s, w)`` hung on a trimming curve of the mask (SPEC.md section 9:
 "their own patches tied to the mask with C0"). ``s`` runs along the rim, ``w`` across the
 surface from the rim (w = 0) inward. Across, it is a clamped cubic B-spline (The NURBS
 Book A3.1) of control points given in the rim's moving frame,
@@ -9,9 +15,11 @@ Book A3.1) of control points given in the rim's moving frame,
     Q_k(s) = rim(s) + a_k(s) T(s) + b_k(s) D(s) + c_k(s) N(s),   k >= 1
 
 with T along the rim, N the skin's outward normal there and D = across the rim into the
-opening. The offsets (a, b, c) are fixed per mask (sculpted at rest, :meth:`RimSurface.rest`
-then :meth:`RimSurface.fit`); the frame moves with the skin, so every AU that moves the
-mask round the opening carries, stretches and turns the surface with it.
+opening. The offsets (a, b, c) are fixed per mask (sculpted at rest, then
+:meth:`RimSurface.fit`); the frame moves with the skin, so every AU that moves the mask
+round the opening carries, stretches and turns the surface with it. The rim is the
+trimming curve itself, evaluated on the frame's control points, so it meets the skin on
+any tessellation (the skin's edge is that curve's samples: chords of one curve).
 
 Notes
 -----
@@ -30,9 +38,9 @@ import numpy as np
 
 from ...skin.bspline import basis_matrix, knot_vector
 from ...skin.tessellate import surface_basis
-from ...skin.trim import curve_points, curve_tangents
+from ...skin.trim import curve_points, curve_tangents, point_in_polygon
 
-__all__ = ["RimSurface", "rim_frames", "cross"]
+__all__ = ["boundary_loops", "hole_loop", "RimSurface", "rim_frames", "cross"]
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -122,3 +130,50 @@ class RimSurface:
     def curve(self, Q: np.ndarray) -> np.ndarray:
         """(G, S, W, 3): the profiles across of control points ``Q`` (G, S, K, 3)."""
         return np.matmul(self.Nw, Q)
+
+
+def boundary_loops(faces: np.ndarray) -> list[np.ndarray]:
+    """Every closed loop of boundary edges of a triangle mesh, each (K,) int64 in the
+    direction the triangles' winding gives it.
+
+    >>> [loop.tolist() for loop in boundary_loops(np.array([[0, 1, 2], [0, 2, 3]]))]
+    [[0, 1, 2, 3]]
+    """
+    f = np.asarray(faces, np.int64)
+    e = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    n = int(f.max()) + 1
+    key = np.minimum(e[:, 0], e[:, 1]) * n + np.maximum(e[:, 0], e[:, 1])
+    _, inv, counts = np.unique(key, return_inverse=True, return_counts=True)
+    b = e[counts[inv] == 1]
+    nxt = dict(zip(b[:, 0].tolist(), b[:, 1].tolist()))
+    loops, seen = [], set()
+    for start in b[:, 0].tolist():
+        if start in seen:
+            continue
+        loop, v = [], start
+        while v not in seen:
+            seen.add(v)
+            loop.append(v)
+            v = nxt[v]
+        loops.append(np.array(loop, np.int64))
+    return loops
+
+
+def hole_loop(uv: np.ndarray, faces: np.ndarray, hole) -> np.ndarray:
+    """(K,) int64: the vertices of a skin mesh on the edge of ``hole`` (a TrimCurve), in
+    order around it.
+
+    Raises
+    ------
+    ValueError
+        The mesh has no boundary loop around that opening.
+    """
+    outline = curve_points(hole.points, np.linspace(0.0, 1.0, 128, endpoint=False), hole.order)
+    uv = np.asarray(uv, np.float64)
+    lo, hi = outline.min(axis=0) - 0.01, outline.max(axis=0) + 0.01
+    for loop in boundary_loops(faces):
+        p = uv[loop]
+        if (len(loop) >= 3 and np.all((p >= lo) & (p <= hi))
+                and point_in_polygon(p.mean(axis=0)[None], outline)[0]):
+            return loop
+    raise ValueError(f"the skin mesh has no edge around the opening {hole.name!r}")
