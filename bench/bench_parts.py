@@ -1,12 +1,17 @@
 """Pose -> every part's geometry, per part, at the default density.
 
-For a handful of expressions (lids, gaze, brows), the median time of each part's
-``shape(frame)`` (the parts in the face's order, each seeing the ones before it: the lids
-read the skin and the globes, and their collision constraint runs inside), and of the
-whole ``Face.shape``. Then the lids' least clearance from the globes over the sweep the
-tests make (every lid and gaze AU alone and in pairs at A-E), at this density: the
-exact distance from each globe's centre to every lid triangle. Target for the whole
-face: 10 ms a pose.
+For a handful of expressions (lids, gaze, brows, lips, jaw), the median time of each
+part's ``shape(frame)`` (the parts in the face's order, each seeing the ones before it:
+the lids read the skin and the globes, the lips the teeth; their collision constraints
+run inside), and of the whole ``Face.shape``. Then the two collision constraints' least
+clearances over the sweeps the tests make, at this density:
+
+- the lids from the globes (every lid and gaze AU alone and in pairs at A-E): the exact
+  distance from each globe's centre to every lid triangle;
+- the lips from the teeth (every lip and jaw AU alone and in pairs at A-E): the analytic
+  distance from every lip vertex, edge midpoint and triangle centroid to the nearest crown.
+
+Target for the whole face: 10 ms a pose.
 """
 
 import itertools
@@ -16,7 +21,11 @@ import numpy as np
 
 from .timing import median_ms
 
-EXPRESSIONS = ("neutral", "1+2+5", "43", "61+63", "4+42", "L46")
+EXPRESSIONS = ("neutral", "1+2+5", "43", "61+63", "4+42", "L46", "12", "18", "25+26", "27", "23+24", "28")
+#: The mouth's Action Units the lips' sweep takes (those the rig has).
+MOUTH_AUS = ("18", "22", "23", "24", "25", "26", "27", "28")
+#: The mouth's parts (their share of a frame).
+MOUTH_PARTS = ("teeth_upper", "teeth_lower", "gums_upper", "gums_lower", "tongue", "lips", "cavity_mouth")
 
 
 def _clearance(face, rig, levels) -> tuple[float, str, int]:
@@ -39,6 +48,31 @@ def _clearance(face, rig, levels) -> tuple[float, str, int]:
     return worst, where, len(poses)
 
 
+def _mouth_clearance(face, rig, levels) -> tuple[float, str, int]:
+    """The least distance from the lips (vertices, edge midpoints, centroids) to a crown."""
+    from facerender.face.parts import Frame
+    from facerender.face.parts.jaw import jaw_motion
+
+    names = [n for n in MOUTH_AUS if f"AU{n}" in rig.au_names()]
+    poses = [f"{n}{k}" for k in levels for n in names]
+    poses += [f"{a}{k}+{b}{k}" for k in levels for a, b in itertools.combinations(names, 2)]
+    lips = face.part("lips")
+    dent = lips.dentition
+    worst, where = np.inf, None
+    for expr in poses:
+        pose = face.pose(expr)
+        frame = Frame(pose, rig.control_points(pose), {}, rig.joints(pose))
+        jaw = jaw_motion(frame, rig.mask.control_points)
+        m = lips.shape(frame)
+        p, f = np.asarray(m.positions, np.float64), m.faces
+        a, b, c = p[f[:, 0]], p[f[:, 1]], p[f[:, 2]]
+        pts = np.concatenate([p, (a + b) / 2, (b + c) / 2, (c + a) / 2, (a + b + c) / 3])
+        d = min(dent.distance(pts, "upper")[0].min(), dent.distance(pts, "lower", jaw)[0].min())
+        if d < worst:
+            worst, where = d, expr
+    return worst, where, len(poses)
+
+
 def main(repeat: int = 100):
     from facerender.face import Face
     from facerender.face.parts import Frame
@@ -51,23 +85,33 @@ def main(repeat: int = 100):
     print(f"default face: {len(face.parts)} parts, skin {face.skin.n_vertices} vertices "
           f"(built in {time.perf_counter() - t:.2f} s)")
     names = [p.name for p in face.parts]
-    print(f"{'expression':<10} " + " ".join(f"{n[:11]:>11}" for n in names) + f" {'Face.shape':>11}   (median ms of {repeat})")
-    wholes = []
-    for expr in EXPRESSIONS:
+    exprs = [e for e in EXPRESSIONS if all(f"AU{n.lstrip('LR')}" in rig.au_names()
+                                           for n in e.replace("neutral", "").split("+") if n)]
+    print(f"{'expression':<10} " + " ".join(f"{n[:11]:>11}" for n in names) + f" {'Face.shape':>11}   "
+          f"(median ms of {repeat})")
+    wholes, rows = [], []
+    for expr in exprs:
         pose = face.pose(expr)
-        frame = Frame(dict(pose), rig.control_points(pose), {})
+        frame = Frame(dict(pose), rig.control_points(pose), {}, rig.joints(pose))
         row = []
         for part in face.parts:
             row.append(median_ms(lambda: part.shape(frame), repeat))
             frame.shapes[part.name] = part.shape(frame)
         whole = median_ms(lambda: face.shape(pose), repeat)
         wholes.append(whole)
+        rows.append(row)
         print(f"{expr:<10} " + " ".join(f"{v:11.3f}" for v in row) + f" {whole:11.3f}")
+    mouth = [i for i, n in enumerate(names) if n in MOUTH_PARTS]
+    share = float(np.median([sum(r[i] for i in mouth) for r in rows]))
     print(f"pose -> every part (Face.shape): {np.median(wholes):.2f} ms/pose (median over expressions)  "
-          "[target <= 10 ms]")
+          f"[target <= 10 ms]; the mouth's parts {share:.2f} ms of it")
     t = time.perf_counter()
     worst, where, n = _clearance(face, rig, "ABCDE")
     print(f"lids' least clearance from the globes over {n} poses (lid and gaze AUs alone and in pairs at A-E): "
+          f"{worst:.5f} mask units at {where} ({time.perf_counter() - t:.0f} s)")
+    t = time.perf_counter()
+    worst, where, n = _mouth_clearance(face, rig, "ABCDE")
+    print(f"lips' least clearance from the teeth over {n} poses (lip and jaw AUs alone and in pairs at A-E): "
           f"{worst:.5f} mask units at {where} ({time.perf_counter() - t:.0f} s)")
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["first_triangle_hit", "sphere_hit", "triangles_near", "triangles_in_cone"]
+__all__ = ["first_triangle_hit", "sphere_hit", "triangles_near", "triangles_in_cone", "camera_rays"]
 
 
 def first_triangle_hit(origins: np.ndarray, directions: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
@@ -69,3 +69,10 @@ def triangles_in_cone(vertices: np.ndarray, faces: np.ndarray, origin: np.ndarra
     tri = np.asarray(faces)
     edge = np.max([np.linalg.norm(v[tri[:, i]] - v[tri[:, (i + 1) % 3]], axis=1) for i in range(3)], axis=0)
     return tri[inside[tri].any(axis=1) | (edge > radius)]
+
+
+def camera_rays(origin, targets: np.ndarray):
+    """(origins (R, 3), unit directions (R, 3)) from one eye point to ``targets`` (R, 3)."""
+    o = np.broadcast_to(np.asarray(origin, np.float64), targets.shape).copy()
+    d = targets - o
+    return o, d / np.linalg.norm(d, axis=1, keepdims=True)

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .model import Hinge, Symmetry
+from .model import Hinge, Sphincter, Symmetry
 
 __all__ = ["FACS_NAMES", "MUSCLES", "APPENDIX_AUS", "AURow", "au_table", "format_table"]
 
@@ -72,12 +72,16 @@ class AURow:
 
 
 def _affectors(au) -> str:
-    """``"2: 5 muscles, 1 hinge"``: the affectors of one side and what they hold."""
+    """``"2: 5 muscles, 1 hinge"``: the affectors of one side and what they hold (muscles,
+    hinges, sphincters)."""
     zipper = au.zippers[0]
     strands = [m for a in zipper.affectors for m in a.muscles]
     hinges = sum(isinstance(m, Hinge) for m in strands)
-    kinds = [f"{len(strands) - hinges} muscle{'s' if len(strands) - hinges != 1 else ''}"] if len(strands) > hinges else []
-    kinds += [f"{hinges} hinge{'s' if hinges != 1 else ''}"] if hinges else []
+    rings = sum(isinstance(a, Sphincter) for a in zipper.affectors)
+    plural = lambda n, word: f"{n} {word}{'s' if n != 1 else ''}"
+    kinds = [plural(len(strands) - hinges, "muscle")] if len(strands) > hinges else []
+    kinds += [plural(hinges, "hinge")] if hinges else []
+    kinds += [plural(rings, "sphincter")] if rings else []
     return f"{len(zipper.affectors)}: {', '.join(kinds)}"
 
 

@@ -31,12 +31,16 @@ class Frame:
     joints : dict {name: facerender.muscles.JointPose}
         How the rig's joints stand (``"jaw"``, turned by AU26 and AU27): a rigid part
         that rides one (the lower teeth) moves its rest points with ``joints["jaw"].apply``.
+    memo : dict
+        Values several parts derive from this frame and share (the jaw's motion,
+        :func:`facerender.face.parts.jaw.jaw_motion`), computed by the first that asks.
     """
 
     pose: dict
     control_points: np.ndarray
     shapes: dict
     joints: dict = field(default_factory=dict)
+    memo: dict = field(default_factory=dict)
 
 
 class Part:
