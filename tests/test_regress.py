@@ -74,7 +74,7 @@ def test_changed_pose_fails(tmp_path, capsys, what, case):
 
 @pytest.mark.parametrize("what, old, new", [
     ("light", "radiance = [2.4, 2.4, 2.4]", "radiance = [2.2, 2.2, 2.2]"),
-    ("material", 'preset = "skin"', 'preset = "skin"\nkd = [0.60, 0.43, 0.36]'),
+    ("material", 'material = "film"', 'material = "facephong"'),
     ("backdrop", "albedo = [0.45, 0.45, 0.45]", "albedo = [0.45, 0.45, 0.50]"),
 ])
 def test_changed_look_fails(tmp_path, capsys, what, old, new):

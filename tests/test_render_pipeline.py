@@ -64,7 +64,7 @@ class TestFraming:
         face = rgba[alpha > 0.99][:, :3]
         assert face.mean() > MIN_FACE_RADIANCE
 
-    @pytest.mark.parametrize("scene", ["studio", "facs"])
+    @pytest.mark.parametrize("scene", ["studio", "facs", "thesis", "three_quarter", "profile"])
     def test_bundled_looks_render(self, face, scene):
         r = FaceRenderer(face, RenderSettings(scene=scene, **TINY))
         rgba, _, _ = r.render_pose(poses()[1])

@@ -48,3 +48,12 @@ EXPORT_ROUNDTRIP_ATOL = 1e-5
 BLEND_READBACK_ATOL = 1e-6
 # In-between weights: exact arithmetic on a handful of floats.
 LEVEL_MIX_ATOL = 1e-12
+
+# --- the film look (tests/test_render_film.py) ------------------------------------------
+# The least colour difference between the lips and the cheek (CIEDE2000).
+LIP_CHEEK_DELTA_E_MIN = 5.0
+# Zone texels that count as "in" a zone (its weight at least this).
+ZONE_IN = 0.8
+# A wrinkle's normal tilt seen by the BSDF: light from the side its slope faces is brighter
+# than light from the other, relative to the neutral face, by at least this factor.
+WRINKLE_TILT_GAIN = 1.1

@@ -16,7 +16,7 @@ from .. import __version__
 from ..camera import Camera
 from ..errors import InputError
 from .exr import zipper_attr
-from .materials import part_bsdf
+from .film import FilmLook, map_size_for
 from .mesh import MeshUpdater
 from .parts import part_shape
 from .scene import build_scene_dict, fit_camera, load_scene, sampler_dict
@@ -58,6 +58,8 @@ class FaceRenderer:
         #: The scene's own framing of the rest face (``camera`` overrides it).
         self.default_camera = fit_camera(self.spec, rest.bounds(), settings.width / settings.height)
         self.camera = as_camera(camera) if camera is not None else self.default_camera
+        #: The materials (the film skin's maps and wrinkles, or the thesis' Phong).
+        self.look = FilmLook(self.spec, face, self.variant, map_size_for(settings.width, settings.height))
         d, moving = self.scene_dict(rest)
         # Deterministic loading: on several threads (parallel) the emitters and shapes come
         # out in a varying order, and the merging of identical objects (optimize) varies
@@ -65,6 +67,7 @@ class FaceRenderer:
         # noise from one load to the next (5 runs in 20 of the render tests here).
         self.scene = mi.load_dict(d, parallel=False, optimize=False)
         self.meshes = MeshUpdater(self.scene, moving)
+        self.look.attach(self.scene)
         self._sensor_params = None
         self.aov_integrator = None
         # The scene's sampler takes the AOV pass's count too: keep it one that sampler keeps.
@@ -82,7 +85,7 @@ class FaceRenderer:
         entries, moving = {}, []
         for part in self.face.parts:
             s = shape[part.name]
-            entry, mesh = part_shape(part.name, s, part_bsdf(part.material, self.spec, s, self.variant))
+            entry, mesh = part_shape(part.name, s, self.look.bsdf(part, s))
             entries[part.name] = entry
             if mesh is not None and part.moves:
                 moving.append(mesh)
@@ -110,8 +113,10 @@ class FaceRenderer:
         self.camera = cam
 
     def update(self, shape) -> None:
-        """Put a frame's shape (:class:`facerender.face.FaceShape`) into the scene."""
+        """Put a frame's shape (:class:`facerender.face.FaceShape`) into the scene: the
+        moving meshes, and the wrinkles its pose makes (film skin)."""
         self.meshes.update(shape.parts)
+        self.look.update(shape.pose)
 
     def render_beauty(self) -> np.ndarray:
         """(H, W, 4) float32 RGBA of the scene as it is."""

@@ -108,8 +108,19 @@ def _check(data, p):
     if "backdrop" in data:
         for k, n in (("position", 3), ("size", 2), ("albedo", 3)):
             _vec(data["backdrop"], k, p, n=n)
+        _vec(data["backdrop"], "normal", p, required=False)
     if "ambient" in data:
         _vec(data["ambient"], "radiance", p)
+    if "environment" in data:
+        from .environment import check_environment
+
+        check_environment(data["environment"], p)
+    if "skin" in data:
+        from .film import SKIN_MATERIALS
+
+        m = data["skin"].get("material", "facephong")
+        if m not in SKIN_MATERIALS:
+            raise InputError(f"skin.material must be one of {', '.join(SKIN_MATERIALS)}, got {m!r}", p)
     filt = data.get("render", {}).get("filter", "gaussian")
     if filt not in ("box", "gaussian"):
         raise InputError(f"render.filter must be 'box' or 'gaussian', got {filt!r}", p)
@@ -199,6 +210,10 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
         rad = list(data["ambient"]["radiance"])
         d["ambient"] = {"type": "constant", "radiance": {"type": "rgb", "value": rad},
                         "sampling_weight": float(np.mean(rad)) * math.pi * _AMBIENT_AREA}
+    if "environment" in data:
+        from .environment import environment_dict
+
+        d["environment"] = environment_dict(data["environment"])
     target_default = tuple(camera.target)
     for i, light in enumerate(data.get("light", [])):
         w, h = light["size"]
@@ -213,6 +228,7 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
         b = data["backdrop"]
         w, h = b["size"]
         pos = np.asarray(b["position"], float)
-        tw = look_at(pos, pos + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale([w / 2, h / 2, 1.0])
+        facing = np.asarray(b.get("normal", [0.0, -1.0, 0.0]), float)  # toward the face
+        tw = look_at(pos, pos + facing, [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale([w / 2, h / 2, 1.0])
         d["backdrop"] = {"type": "rectangle", "to_world": tw, "bsdf": diffuse_bsdf(b["albedo"])}
     return d
