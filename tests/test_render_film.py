@@ -122,26 +122,29 @@ def test_wrinkle_tilts_the_shading_normal(rig, mitsuba_variant):
     from facerender.face import Face
     from facerender.render.renderer import FaceRenderer
     from facerender.render.settings import RenderSettings
+    from facerender.skin.tessellate import surface_basis
 
-    face = Face(rig, density=4000)
-    r = FaceRenderer(face, RenderSettings(width=64, height=64, spp=1, scene="facs"))
+    # 512 x 512: the film's maps are 512 texels a side (nothing is rendered here).
+    r = FaceRenderer(Face(rig, density=4000), RenderSettings(width=512, height=512, spp=1, scene="facs"))
+    face = r.face
     pose = face.pose("1")
-    h = r.look.wrinkles.height(pose)
-    skin = face.shape(pose)["skin"]
-    size = r.look.wrinkles.size
-    ij = np.clip((skin.uv * size).astype(int), 0, size - 1)
-    dhdv = np.gradient(h, axis=0)[ij[:, 1], ij[:, 0]]
-    centre = np.abs(skin.uv[:, 0] - 0.5) < 0.03
-    k = np.flatnonzero(centre)[np.argmax(dhdv[centre])]
-    assert dhdv[k] > 0
+    wm = r.look.wrinkles
+    dhdv = np.gradient(wm.height(pose), axis=0)
+    j = wm.size // 2
+    i = int(np.argmax(dhdv[:, j]))
+    uv = np.array([[(j + 0.5) / wm.size, (i + 0.5) / wm.size]])
+    B, Bu, Bv = surface_basis(rig.mask, uv)
 
     def up_over_down(p):
         shape = face.shape(p)
         r.update(shape)
-        s = shape["skin"]
-        pt, n = s.positions[k].astype(float), s.normals[k].astype(float)
+        P = shape.control_points.reshape(-1, 3)
+        pt, du, dv = (np.asarray(M @ P).ravel() for M in (B, Bu, Bv))
+        n = np.cross(du, dv)
+        n = -n / np.linalg.norm(n) if n[1] > 0 else n / np.linalg.norm(n)  # out of the face: -y
         ray = mi.Ray3f(mi.Point3f(*map(float, pt + 0.3 * n)), mi.Vector3f(*map(float, -n)))
         si = r.scene.ray_intersect(ray)
+        assert np.allclose(np.array(si.uv).ravel(), uv.ravel(), atol=2.0 / wm.size)
         bsdf, ctx = si.bsdf(), mi.BSDFContext()
         vals = []
         for sign in (1.0, -1.0):
