@@ -250,6 +250,33 @@ class Timeline:
             pose[key] = min(max(z, 0.0), self._zmax[key])
         return pose
 
+    def pose_at(self, t: float) -> dict:
+        """The pose at a fractional frame ``t`` in [0, num_frames - 1]: the cosine curve
+        evaluated between frames, in closed form (motion blur's sub-frames).
+
+        Frame k's scene s (k = first_s .. first_s + n_s - 1) owns the times
+        ``(first_s - 1, first_s + n_s - 1]``; there ``j = t - first_s + 1`` runs over
+        ``(0, n_s]`` and each moving zipper is at ``xstart + d (1 - cos(pi j / n_s)) / 2``.
+        At an integer ``t`` this is :meth:`pose` exactly.
+
+        Raises
+        ------
+        IndexError
+            ``t`` outside [0, num_frames - 1].
+        """
+        t = float(t)
+        if not 0.0 <= t <= self.num_frames - 1:
+            raise IndexError(f"time {t} outside 0..{self.num_frames - 1}")
+        if t == int(t):
+            return self.pose(int(t))
+        s = bisect.bisect_right(self._first, math.ceil(t)) - 1
+        start, moves, n = self._scenes[s]
+        j = t - self._first[s] + 1.0  # in (0, n)
+        pose = dict(start)
+        for key, move in moves.items():
+            pose[key] = min(max(cosine_length(move.xstart, move.displacement, j, n), 0.0), self._zmax[key])
+        return pose
+
     def scene_end(self, s: int) -> dict:
         """The pose at the last frame of scene ``s`` (0-based): the keyframe it reaches."""
         return self.pose(self._first[s] + self._scenes[s][2] - 1)

@@ -81,3 +81,14 @@ ADAPTIVE_COVERAGE_ATOL = 2 / 64
 ADAPTIVE_FLIP_MAX = 0.01
 # The fundamental-form curvature against II/I over 720 directions (finite differences).
 CURVATURE_RTOL = 1e-3
+
+# --- mattes, motion blur, denoising, depth of field (tests/test_render_frame.py) -------
+# A pixel at a part's centre belongs to it: its Cryptomatte coverage at least this.
+MATTE_CENTRE_MIN = 0.9
+# Sub-frame poses against the cosine curve's closed form (mask units).
+SUBFRAME_ATOL = 1e-12
+# Motion blur: where the face does not move, the blurred frame differs from the sharp one
+# by no more than two seeds' noise does, plus this share.
+BLUR_STILL_SHARE = 0.15
+# The depth layer at a part's centre against the camera's distance to it (mask units).
+DEPTH_ATOL = 0.02

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..errors import InputError
 
-__all__ = ["parse_res", "parse_frames", "load_face"]
+__all__ = ["parse_res", "parse_frames", "load_face", "add_film_arguments", "film_settings", "parse_aovs"]
 
 
 def parse_res(text: str) -> tuple[int, int]:
@@ -57,3 +57,46 @@ def load_face(rig_path=None, density: int | None = None):
     if rig_path is not None and not rig_path.is_file():
         raise InputError("rig name file not found", rig_path)
     return Face(load_rig(rig_path), density)
+
+
+#: What ``--mattes`` asks for: every matte and AOV layer a compositor uses.
+MATTE_LAYERS = ("depth", "normal", "albedo", "position", "cryptomatte")
+
+
+def parse_aovs(text: str | None) -> tuple | None:
+    """``--aov depth,normal`` -> ("depth", "normal"); None when not given (names are
+    checked by :class:`facerender.render.settings.RenderSettings`)."""
+    if text is None:
+        return None
+    return tuple(a.strip() for a in str(text).split(",") if a.strip())
+
+
+def add_film_arguments(p, shutter: bool = True) -> None:
+    """The film options of ``render`` and ``pose``: --denoise, --fstop, --mattes, --view
+    (and --shutter for sequences)."""
+    p.add_argument("--denoise", action="store_true",
+                   help="Open Image Denoise with the albedo and normal AOVs (the raw beauty is kept as the raw layer)")
+    p.add_argument("--fstop", type=float, metavar="N",
+                   help="depth of field: a thin lens at f/N focused on the eyes (the scene's focal length)")
+    p.add_argument("--mattes", action="store_true",
+                   help="Cryptomatte (object, material) and depth, normal, albedo, position layers")
+    if shutter:
+        p.add_argument("--shutter", type=float, metavar="FRACTION",
+                       help="motion blur: the shutter open this fraction of a frame (0.5 = 180 degrees)")
+    p.add_argument("--view", default=None, metavar="NAME",
+                   help="preview display transform: aces (ACES 2.0 SDR, default), aces1 (ACES 1.0 SDR), srgb (clip)")
+
+
+def film_settings(args, base: dict) -> dict:
+    """``base`` (RenderSettings keywords) with the film options of ``args`` applied."""
+    out = dict(base)
+    if getattr(args, "denoise", False):
+        out["denoise"] = True
+    if getattr(args, "fstop", None) is not None:
+        out["fstop"] = args.fstop
+    if getattr(args, "shutter", None) is not None:
+        out["shutter"] = args.shutter
+    if getattr(args, "mattes", False):
+        have = tuple(out.get("aovs", ()))
+        out["aovs"] = have + tuple(a for a in MATTE_LAYERS if a not in have)
+    return out

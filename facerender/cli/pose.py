@@ -23,7 +23,10 @@ def add_arguments(p):
     g.add_argument("--spp", type=int, default=64)
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--variant", metavar="NAME", help="Mitsuba variant (default llvm_ad_rgb, else scalar_rgb)")
-    g.add_argument("--aov", metavar="LIST", help="extra EXR layers: depth,normal,albedo")
+    g.add_argument("--aov", metavar="LIST", help="extra EXR layers: depth,normal,albedo,position,cryptomatte")
+    from .options import add_film_arguments
+
+    add_film_arguments(g, shutter=False)
 
 
 def run(args) -> int:
@@ -38,10 +41,12 @@ def run(args) -> int:
     if suffix in _STILLS:
         from ..render.settings import RenderSettings
 
+        from .options import film_settings, parse_aovs
+
         w, h = parse_res(args.res)
-        aovs = tuple(a for a in (args.aov or "").split(",") if a)
-        settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, scene=args.scene, aovs=aovs,
-                                  variant=args.variant, density=density)
+        base = dict(width=w, height=h, spp=args.spp, seed=args.seed, scene=args.scene,
+                    aovs=parse_aovs(args.aov) or (), variant=args.variant, density=density)
+        settings = RenderSettings(**film_settings(args, base))
     face = load_face(args.rig, density)
     pose = face.pose(args.expr)
     if args.control_points:
@@ -55,6 +60,8 @@ def run(args) -> int:
     from ..render.still import render_still
 
     setup(args.variant)
-    render_still(face, pose, args.out, settings)
+    from ..color import DEFAULT_VIEW
+
+    render_still(face, pose, args.out, settings, view=args.view or DEFAULT_VIEW)
     print(f"wrote {args.out}")
     return 0

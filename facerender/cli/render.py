@@ -12,6 +12,7 @@ HELP = "render a .scr script to EXR frames (or OBJ/PLY meshes) with previews"
 
 def add_arguments(p):
     from .import_au import add_track_arguments
+    from .options import add_film_arguments
 
     p.add_argument("script", type=Path, metavar="SCRIPT",
                    help="the .scr script, or an OpenFace 2.x / py-feat AU track (.csv)")
@@ -20,8 +21,10 @@ def add_arguments(p):
                    help="exr frames (default), or one obj/ply mesh a frame")
     p.add_argument("--rig", type=Path, metavar="NAMEFILE", help="the rig's .file (default: the bundled rig)")
     p.add_argument("--scene", default=None, metavar="NAME|PATH", help="studio (default), facs, or a .toml scene")
-    p.add_argument("--preset", choices=("preview", "final"), default=None,
-                   help="preview: 320x320, 16 spp, box filter; final: 1024x1024, 256 spp, Gaussian, AOVs")
+    p.add_argument("--preset", choices=("preview", "final", "film", "4k"), default=None,
+                   help="preview: 320x320, 16 spp, box filter; final: 1024x1024, 256 spp, Gaussian, AOVs; "
+                        "film: 2048x1080 (DCI 2K, 24 fps), denoised, 180-degree shutter, f/2.8, mattes; "
+                        "4k: the same at 4096x2160")
     p.add_argument("--res", metavar="WxH", help="image size, e.g. 512x512 (overrides the preset)")
     p.add_argument("--spp", type=int, help="samples per pixel (overrides the preset)")
     p.add_argument("--seed", type=int, default=None, help="sampler seed (default 0)")
@@ -29,10 +32,12 @@ def add_arguments(p):
                    help="reconstruction filter; box + a fixed seed is bit-identical run to run")
     p.add_argument("--frames", metavar="A:B", help="frames A through B (inclusive); A: or :B or K")
     p.add_argument("--resume", action="store_true", help="skip frames already complete with the same settings")
-    p.add_argument("--aov", metavar="LIST", help="extra EXR layers from an aov pass: depth,normal,albedo")
+    p.add_argument("--aov", metavar="LIST",
+                   help="extra EXR layers: depth,normal,albedo,position (an aov pass), cryptomatte")
     p.add_argument("--variant", metavar="NAME", help="Mitsuba variant (default llvm_ad_rgb, else scalar_rgb)")
     p.add_argument("--no-preview", action="store_true", help="no PNGs, contact sheet or MP4")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_film_arguments(p)
     add_track_arguments(p)
 
 
@@ -40,7 +45,7 @@ def settings_from_args(args):
     """RenderSettings from the preset, the scene file's [render] table and the options."""
     from ..render.scene import load_scene
     from ..render.settings import PRESETS, RenderSettings
-    from .options import parse_res
+    from .options import film_settings, parse_aovs, parse_res
 
     scene = args.scene or "studio"
     spec = load_scene(scene)
@@ -58,7 +63,8 @@ def settings_from_args(args):
     if args.filter:
         base["rfilter"] = args.filter
     if args.aov is not None:
-        base["aovs"] = tuple(a.strip() for a in args.aov.split(",") if a.strip())
+        base["aovs"] = parse_aovs(args.aov)
+    base = film_settings(args, base)
     if args.variant:
         base["variant"] = args.variant
     return RenderSettings(scene=scene, **base)
@@ -73,6 +79,11 @@ def run(args) -> int:
     if not args.script.is_file():
         raise InputError("script not found", args.script)
     settings = settings_from_args(args)
+    if args.view is not None:
+        from ..color import VIEWS
+
+        if args.view not in VIEWS:
+            raise InputError(f"--view must be one of {', '.join(VIEWS)}, got {args.view!r}")
     if args.frames is not None:
         parse_frames(args.frames, 1 << 62)  # syntax and order now; the range once the script is read
     if args.format == "exr":
@@ -84,7 +95,7 @@ def run(args) -> int:
     frames = parse_frames(args.frames, len(timeline))
     result = render_frames(face, timeline, args.out, settings=settings, frames=frames, fmt=args.format,
                            resume=args.resume, previews=not args.no_preview, progress=not args.quiet,
-                           script=str(args.script),
+                           script=str(args.script), view=args.view,
                            script_text=args.script.read_text(encoding="utf-8", errors="replace"))
     what = "meshes" if args.format != "exr" else "frames"
     skipped = f", {len(result.skipped)} already complete" if result.skipped else ""

@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import __version__
 
-__all__ = ["FrameJob", "frame_name", "settings_hash", "plan_frames", "PoseList"]
+__all__ = ["FrameJob", "frame_name", "settings_hash", "plan_frames", "PoseList", "shutter_times"]
 
 
 @dataclass(frozen=True)
@@ -33,12 +33,16 @@ class FrameJob:
         The output file's name (``frame_0007.exr``).
     settings_hash : str or None
         What the frame's header records for ``--resume`` (None for meshes).
+    subposes : tuple of dict
+        Motion blur: the poses at the sub-frame times within the shutter
+        (:func:`shutter_times`); empty without blur.
     """
 
     index: int
     pose: dict
     name: str
     settings_hash: str | None = None
+    subposes: tuple = ()
 
 
 def frame_name(k: int, ext: str = "exr") -> str:
@@ -75,8 +79,29 @@ class PoseList:
     def pose(self, k: int) -> dict:
         return self.poses[k]
 
+    def pose_at(self, t: float) -> dict:
+        """The pose at fractional frame ``t``: linear between the two frames around it
+        (a list has no curve between its poses; a script's Timeline has the cosine one)."""
+        k = min(int(np.floor(t)), len(self.poses) - 1)
+        f = float(t) - k
+        if f <= 0.0 or k + 1 >= len(self.poses):
+            return dict(self.poses[k])
+        a, b = self.poses[k], self.poses[k + 1]
+        return {key: (1.0 - f) * float(a.get(key, 0.0)) + f * float(b.get(key, 0.0)) for key in set(a) | set(b)}
 
-def plan_frames(poses, frames, ext: str, out: Path, *, resume: bool = False, hash_of=None, is_done=None):
+
+def shutter_times(k: int, shutter: float, samples: int, count: int) -> list[float]:
+    """The sub-frame times of frame ``k``: ``samples`` stratified midpoints of the shutter
+    interval ``[k - shutter / 2, k + shutter / 2]`` (centred on the frame), clamped to the
+    sequence ``[0, count - 1]``.
+
+    >>> shutter_times(4, 0.5, 4, 10)
+    [3.8125, 3.9375, 4.0625, 4.1875]
+    """
+    return [min(max(k + shutter * ((i + 0.5) / samples - 0.5), 0.0), count - 1.0) for i in range(samples)]
+
+def plan_frames(poses, frames, ext: str, out: Path, *, resume: bool = False, hash_of=None, is_done=None,
+                shutter: float = 0.0, motion_samples: int = 1):
     """The jobs for ``frames`` of a pose source, and the frames ``--resume`` skips.
 
     Parameters
@@ -94,6 +119,10 @@ def plan_frames(poses, frames, ext: str, out: Path, *, resume: bool = False, has
         The settings hash of a frame (EXR frames); None: no hash.
     is_done : callable(path, hash) -> bool, optional
         Default: the file exists.
+    shutter : float
+        Motion blur's open fraction of a frame (0: none); then each job carries the poses
+        ``poses.pose_at(t)`` at its :func:`shutter_times`.
+    motion_samples : int
 
     Returns
     -------
@@ -104,7 +133,10 @@ def plan_frames(poses, frames, ext: str, out: Path, *, resume: bool = False, has
     done = is_done or (lambda path, h: path.is_file())
     for k in frames:
         pose = poses.pose(k)
-        job = FrameJob(int(k), pose, frame_name(k, ext), hash_of(pose) if hash_of else None)
+        subs = ()
+        if shutter > 0 and motion_samples > 1:
+            subs = tuple(poses.pose_at(t) for t in shutter_times(k, shutter, motion_samples, len(poses)))
+        job = FrameJob(int(k), pose, frame_name(k, ext), hash_of(pose) if hash_of else None, subs)
         if resume and done(Path(out) / job.name, job.settings_hash):
             skipped.append(job.index)
             continue

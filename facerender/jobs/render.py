@@ -79,12 +79,13 @@ def render_script(script, out, face, *, settings=None, frames=None, fmt: str = "
 
 def render_frames(face, poses, out, *, settings=None, frames=None, fmt: str = "exr", resume: bool = False,
                   previews: bool = True, progress: bool = True, on_frame=None, script: str = "",
-                  script_text: str = "") -> RenderResult:
+                  script_text: str = "", view: str | None = None) -> RenderResult:
     """Render a pose source as frames 0..len-1 (the work of :func:`render_script`).
 
     ``poses`` is a :class:`~facerender.motion.Timeline` or a list of poses; ``script`` /
-    ``script_text`` go into the headers and the --resume hash. Other parameters as
-    :func:`render_script`.
+    ``script_text`` go into the headers and the --resume hash; ``view`` is the previews'
+    display transform (:data:`facerender.color.VIEWS`, default ACES 2.0 SDR). Other
+    parameters as :func:`render_script`.
     """
     from ..render.settings import RenderSettings
 
@@ -124,8 +125,9 @@ def render_frames(face, poses, out, *, settings=None, frames=None, fmt: str = "e
             return settings_hash(settings, worker.variant, script_text, scene_text, face.mask, pose)
 
         jobs, result.skipped = plan_frames(poses, todo, "exr", out, resume=resume, hash_of=hash_of,
-                                           is_done=is_complete)
-        sink = FrameSink(out, previews, [j.index for j in jobs], len(poses))
+                                           is_done=is_complete, shutter=settings.shutter,
+                                           motion_samples=settings.motion_samples)
+        sink = FrameSink(out, previews, [j.index for j in jobs], len(poses), view=view)
         setup = time.perf_counter() - t_setup
         run = run_local(jobs, worker, sink, progress=progress, on_frame=on_frame, skipped=len(result.skipped))
     result.rendered = [j.index for j in jobs]

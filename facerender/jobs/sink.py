@@ -30,9 +30,11 @@ class FrameSink:
         sequence).
     count : int
         Frames in the whole sequence.
+    view : str, optional
+        The previews' display transform (:data:`facerender.color.VIEWS`).
     """
 
-    def __init__(self, out, previews: bool, frames, count: int):
+    def __init__(self, out, previews: bool, frames, count: int, view: str | None = None):
         self.out = Path(out)
         self.out.mkdir(parents=True, exist_ok=True)
         clean_stale(self.out)
@@ -40,7 +42,9 @@ class FrameSink:
         if previews:
             from ..render.preview import PreviewSink
 
-            self.previews = PreviewSink(self.out, list(frames), count)
+            from ..color import DEFAULT_VIEW
+
+            self.previews = PreviewSink(self.out, list(frames), count, view=view or DEFAULT_VIEW)
         self.timings = {"write": [], "cpu_write": []}
 
     def write(self, result) -> Path:

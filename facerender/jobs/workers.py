@@ -18,9 +18,10 @@ __all__ = ["FrameResult", "MeshResult", "RenderWorker", "MeshWorker"]
 
 @dataclass
 class FrameResult:
-    """A rendered frame: ``rgba (H, W, 4) float32``, AOV ``layers``, EXR ``attrs``, and
-    the worker's wall/CPU seconds by stage (``shape``, ``upload``, ``render``, ``aov``,
-    ``cpu_shape``, ``cpu_upload``, ``cpu_render``)."""
+    """A rendered frame: ``rgba (H, W, 4) float32``, AOV and matte ``layers``, EXR
+    ``attrs``, and the worker's wall/CPU seconds by stage (``shape``, ``upload``,
+    ``render``, ``aov``, ``mattes``, ``denoise``, ``cpu_shape``, ``cpu_upload``,
+    ``cpu_render``), summed over the sub-frames (:func:`facerender.render.frame.render_frame`)."""
 
     index: int
     name: str
@@ -61,24 +62,18 @@ class RenderWorker:
         self.script = script
 
     def __call__(self, job) -> FrameResult:
+        from ..render.frame import render_frame
+
         r = self.renderer
-        c0, t0 = time.process_time(), time.perf_counter()
-        shape = r.face.shape(job.pose)
-        c1, t1 = time.process_time(), time.perf_counter()
-        r.update(shape)
-        c2, t2 = time.process_time(), time.perf_counter()
-        rgba = r.render_beauty()
-        t3 = time.perf_counter()
-        layers = r.render_aovs()
-        c4, t4 = time.process_time(), time.perf_counter()
+        # The sub-frames' poses when the shutter is open (planned; plain data), else one.
+        frame = render_frame(r, job.subposes or (job.pose,))
         attrs = r.header(job.pose)
+        attrs.update(frame.attrs)
         attrs.update(frame=int(job.index), script=self.script)
         if job.settings_hash is not None:
             attrs["settingsHash"] = job.settings_hash
-        timings = {"shape": t1 - t0, "upload": t2 - t1, "render": t3 - t2, "aov": t4 - t3,
-                   "cpu_shape": c1 - c0, "cpu_upload": c2 - c1,
-                   "cpu_render": c4 - c2}  # all threads: Mitsuba's, and the writer's meanwhile
-        return FrameResult(job.index, job.name, rgba, layers, attrs, timings)
+        # cpu_render: all threads (Mitsuba's, and the writer's meanwhile).
+        return FrameResult(job.index, job.name, frame.rgba, frame.layers, attrs, frame.timings)
 
 
 class MeshWorker:

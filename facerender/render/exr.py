@@ -20,8 +20,13 @@ settingsHash        string  hash of everything that shapes the frame (--resume)
 software            string  ``facerender <version> / Mitsuba <version>``
 ==================  ======  ===================================================
 
-Layers: ``R G B A`` (beauty), ``depth.Z``, ``normal.X/Y/Z`` (shading normal, world
-space), ``albedo.R/G/B``.
+Layers (OpenEXR's ``layer.channel`` convention, which Nuke and Blender's compositor read
+as layers): ``R G B A`` (beauty; denoised with ``--denoise``), ``raw.R/G/B/A`` (the beauty
+before denoising), ``depth.Z`` (distance along the ray; Nuke's depth layer),
+``normal.X/Y/Z`` (shading normal, world space), ``albedo.R/G/B``, ``position.X/Y/Z``
+(world space, mask units), and Cryptomatte's ``CryptoObject00.R/G/B/A`` ...
+``CryptoMaterial02.R/G/B/A`` (rank pairs, :mod:`facerender.render.cryptomatte`) with their
+``cryptomatte/<key>/...`` header attributes.
 """
 
 from __future__ import annotations
@@ -35,7 +40,17 @@ from ..atomic import atomic_path
 __all__ = ["REC709_CHROMATICITIES", "write_exr", "read_exr", "read_header", "is_complete", "zipper_attr"]
 
 REC709_CHROMATICITIES = (0.64, 0.33, 0.30, 0.60, 0.15, 0.06, 0.3127, 0.3290)
-_LAYER_CHANNELS = {"depth": ("Z",), "normal": ("X", "Y", "Z"), "albedo": ("R", "G", "B")}
+_LAYER_CHANNELS = {"depth": ("Z",), "normal": ("X", "Y", "Z"), "albedo": ("R", "G", "B"), "position": ("X", "Y", "Z"),
+                   "raw": ("R", "G", "B", "A")}
+
+
+def layer_channels(name: str, k: int) -> tuple:
+    """The channel names of layer ``name`` with ``k`` channels (RGBA for Cryptomatte's)."""
+    if name in _LAYER_CHANNELS:
+        return _LAYER_CHANNELS[name]
+    if name.startswith("Crypto"):
+        return ("R", "G", "B", "A")[:k]
+    return tuple("XYZW"[:k])
 
 
 def zipper_attr(key) -> str:
@@ -55,7 +70,8 @@ def write_exr(path, rgba: np.ndarray, attributes: dict | None = None, layers: di
     attributes : dict of str -> int | float | str
         Extra header attributes.
     layers : dict of str -> (H, W, k) float, optional
-        AOV layers by name (``depth`` k=1, ``normal`` k=3, ``albedo`` k=3).
+        AOV and matte layers by name (``depth`` k=1, ``normal``/``albedo``/``position`` k=3,
+        ``raw`` and ``Crypto*`` k=4).
     """
     import OpenEXR
 
@@ -72,7 +88,7 @@ def write_exr(path, rgba: np.ndarray, attributes: dict | None = None, layers: di
         arr = np.asarray(arr, np.float32)
         if arr.ndim == 2:
             arr = arr[..., None]
-        names = _LAYER_CHANNELS.get(name) or tuple("XYZW"[: arr.shape[2]])
+        names = layer_channels(name, arr.shape[2])
         for i, ch in enumerate(names):
             channels[f"{name}.{ch}"] = np.ascontiguousarray(arr[..., i])
     with atomic_path(path) as tmp, OpenEXR.File(header, channels) as f:
@@ -104,7 +120,8 @@ def read_exr(path) -> tuple[np.ndarray, dict, dict]:
         groups.setdefault(base, []).append(ch)
     layers = {}
     for base, chs in groups.items():
-        order = _LAYER_CHANNELS.get(base, tuple(sorted(chs)))
+        order = layer_channels(base, len(chs)) if (base in _LAYER_CHANNELS or base.startswith("Crypto")) \
+            else tuple(sorted(chs))
         layers[base] = np.stack([chans[f"{base}.{c}"] for c in order if c in chs], axis=-1)
     return rgba, header, layers
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..color import save_image, to_srgb8, write_png
+from ..color import DEFAULT_VIEW, display8, save_image, to_srgb8, write_png
 
 __all__ = ["to_srgb8", "write_png", "contact_sheet", "write_mp4", "PreviewSink"]
 
@@ -88,9 +88,12 @@ class PreviewSink:
         The frames that will be added, in order.
     count : int
         Frames in the whole sequence.
+    view : str
+        The display transform (:data:`facerender.color.VIEWS`; default ACES 2.0 SDR).
     """
 
-    def __init__(self, out, frames, count: int, fps: int = 24, thumb: int = 160):
+    def __init__(self, out, frames, count: int, fps: int = 24, thumb: int = 160, view: str = DEFAULT_VIEW):
+        self.view = view
         self.out = Path(out)
         self.dir = self.out / "preview"
         self.dir.mkdir(parents=True, exist_ok=True)
@@ -106,7 +109,7 @@ class PreviewSink:
     def add(self, k: int, rgba: np.ndarray) -> None:
         from PIL import Image
 
-        srgb = to_srgb8(rgba)
+        srgb = display8(rgba, self.view)
         im = Image.fromarray(srgb)
         save_image(self.png_path(k), im, compress_level=1)
         if not self.stream:

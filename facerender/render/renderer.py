@@ -17,6 +17,7 @@ from ..camera import Camera
 from ..errors import InputError
 from .exr import zipper_attr
 from .film import FilmLook, map_size_for
+from .lens import lens_for
 from .mesh import MeshUpdater
 from .parts import part_shape
 from .scene import build_scene_dict, fit_camera, load_scene, sampler_dict
@@ -67,6 +68,10 @@ class FaceRenderer:
         self.face = face
         #: The materials (the film skin's maps and wrinkles, or the thesis' Phong).
         self.look = FilmLook(self.spec, self.face, self.variant, map_size_for(settings.width, settings.height))
+        #: The corneal apices (what a thin lens focuses on), mask units.
+        self.eyes = np.array([np.asarray(s.center) + s.radius * np.asarray(s.forward, float)
+                              for p, s in ((p, rest[p.name]) for p in self.face.parts) if p.material == "eye"])
+        self.lens = lens_for(self.spec.data["camera"], settings.fstop, self.camera, self.eyes)
         d, moving = self.scene_dict(rest)
         # Deterministic loading: on several threads (parallel) the emitters and shapes come
         # out in a varying order, and the merging of identical objects (optimize) varies
@@ -75,6 +80,15 @@ class FaceRenderer:
         self.scene = mi.load_dict(d, parallel=False, optimize=False)
         self.meshes = MeshUpdater(self.scene, moving)
         self.look.attach(self.scene)
+        #: The Cryptomatte counter (``cryptomatte`` in the settings' aovs), else None.
+        self.crypto = None
+        if "cryptomatte" in settings.aovs:
+            from .cryptomatte import CryptoPass
+
+            materials = {p.name: p.material for p in self.face.parts}
+            materials["backdrop"] = "backdrop"
+            index = [x.id() for x in self.scene.sensors()].index("matte_sensor")
+            self.crypto = CryptoPass(self.scene, materials, index)
         self._sensor_params = None
         self.aov_integrator = None
         # The scene's sampler takes the AOV pass's count too: keep it one that sampler keeps.
@@ -82,8 +96,8 @@ class FaceRenderer:
         if sampler_dict(settings.spp)["type"] == "multijitter":
             while sampler_dict(self._aov_spp)["type"] != "multijitter":
                 self._aov_spp -= 1
-        if settings.aovs:
-            spec = ",".join(f"{name}:{AOVS[name]}" for name in settings.aovs)
+        if settings.aov_layers:
+            spec = ",".join(f"{name}:{AOVS[name]}" for name in settings.aov_layers)
             self.aov_integrator = mi.load_dict({"type": "aov", "aovs": spec})
 
     def scene_dict(self, shape):
@@ -98,7 +112,8 @@ class FaceRenderer:
                 moving.append(mesh)
         st = self.settings
         d = build_scene_dict(self.spec, entries, camera=self.camera, width=st.width, height=st.height, spp=st.spp,
-                             rfilter=st.rfilter, max_depth=st.max_depth)
+                             rfilter=st.rfilter, max_depth=st.max_depth, lens=self.lens,
+                             matte_sensor="cryptomatte" in st.aovs)
         return d, moving
 
     def set_camera(self, camera) -> None:
@@ -107,16 +122,23 @@ class FaceRenderer:
         cam = as_camera(camera)
         if cam == self.camera:
             return
+        names = [x.id() for x in self.scene.sensors()]
         if self._sensor_params is None:
             self._sensor_params = mi.traverse(self.scene)
-            self._sensor_params.keep(["sensor.to_world", "sensor.x_fov"])
+            keys = [f"{n}.{k}" for n in names for k in ("to_world", "x_fov", "focus_distance")]
+            self._sensor_params.keep([k for k in keys if k in self._sensor_params])
         p = self._sensor_params
         aspect = self.settings.width / self.settings.height
         x_fov = math.degrees(2 * math.atan(math.tan(math.radians(cam.fov) / 2) * aspect))
-        p["sensor.to_world"] = mi.ScalarTransform4f().look_at(origin=list(cam.origin), target=list(cam.target),
-                                                              up=list(cam.up))
-        p["sensor.x_fov"] = x_fov
+        lens = lens_for(self.spec.data["camera"], self.settings.fstop, cam, self.eyes)
+        for n in names:
+            p[f"{n}.to_world"] = mi.ScalarTransform4f().look_at(origin=list(cam.origin), target=list(cam.target),
+                                                                up=list(cam.up))
+            p[f"{n}.x_fov"] = x_fov
+            if lens is not None:
+                p[f"{n}.focus_distance"] = lens.focus_distance
         p.update()
+        self.lens = lens
         self.camera = cam
 
     def update(self, shape) -> None:
@@ -125,19 +147,26 @@ class FaceRenderer:
         self.meshes.update(shape.parts)
         self.look.update(shape.pose)
 
-    def render_beauty(self) -> np.ndarray:
-        """(H, W, 4) float32 RGBA of the scene as it is."""
-        img = self._mi.render(self.scene, spp=self.settings.spp, seed=self.settings.seed)
+    @property
+    def aov_spp(self) -> int:
+        """Samples per pixel of the aov pass (one the scene's sampler keeps)."""
+        return self._aov_spp
+
+    def render_beauty(self, spp: int | None = None, seed: int | None = None) -> np.ndarray:
+        """(H, W, 4) float32 RGBA of the scene as it is (the settings' spp and seed)."""
+        st = self.settings
+        img = self._mi.render(self.scene, spp=st.spp if spp is None else spp, seed=st.seed if seed is None else seed)
         return np.array(img, dtype=np.float32)
 
-    def render_aovs(self) -> dict:
+    def render_aovs(self, spp: int | None = None, seed: int | None = None) -> dict:
         """{name: (H, W, k)} from the aov-only pass ({} when no AOVs were asked for)."""
         if self.aov_integrator is None:
             return {}
-        img = np.array(self._mi.render(self.scene, integrator=self.aov_integrator, spp=self._aov_spp,
-                                       seed=self.settings.seed), dtype=np.float32)
+        img = np.array(self._mi.render(self.scene, integrator=self.aov_integrator,
+                                       spp=self._aov_spp if spp is None else spp,
+                                       seed=self.settings.seed if seed is None else seed), dtype=np.float32)
         out, i = {}, 0
-        for name in self.settings.aovs:
+        for name in self.settings.aov_layers:
             k = 1 if name == "depth" else 3
             out[name] = img[..., i:i + k]
             i += k

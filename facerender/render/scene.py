@@ -29,8 +29,8 @@ from ..camera import Camera, fit
 from ..errors import InputError
 from ..paths import scenes_dir
 
-__all__ = ["SceneSpec", "Camera", "load_scene", "scene_names", "fit_camera", "sampler_dict", "build_scene_dict",
-           "look_at"]
+__all__ = ["SceneSpec", "Camera", "load_scene", "scene_names", "fit_camera", "sampler_dict", "sensor_dict",
+           "build_scene_dict", "look_at"]
 
 
 @dataclass(frozen=True)
@@ -133,8 +133,10 @@ def fit_camera(spec: SceneSpec, bounds: np.ndarray, aspect: float = 1.0) -> Came
     at which the bounds' projected extent times ``margin`` fills the vertical fov (or the
     horizontal one, ``fov * aspect``, if the face is wider than the frame).
     """
+    from .lens import film_fov
+
     cam = spec.data["camera"]
-    fov = float(cam.get("fov", 28.0))
+    fov = film_fov(cam, aspect) or float(cam.get("fov", 28.0))
     up = tuple(cam.get("up", [0.0, 0.0, 1.0]))
     if cam.get("framing", "fit") != "fit":
         return Camera(tuple(cam["origin"]), tuple(cam["target"]), up, fov)
@@ -165,8 +167,21 @@ def sampler_dict(spp: int) -> dict:
     return {"type": kind, "sample_count": spp}
 
 
+def sensor_dict(camera: Camera, width: int, height: int, spp: int, rfilter: str = "box", lens=None) -> dict:
+    """A ``perspective`` sensor (or ``thinlens`` with ``lens``: a :class:`.lens.Lens`)."""
+    d = {"type": "perspective", "fov": float(camera.fov), "fov_axis": "y", "near_clip": 0.01, "far_clip": 100.0,
+         "to_world": look_at(camera.origin, camera.target, camera.up),
+         "film": {"type": "hdrfilm", "width": int(width), "height": int(height), "pixel_format": "rgba",
+                  "component_format": "float32", "rfilter": {"type": rfilter}},
+         "sampler": sampler_dict(spp)}
+    if lens is not None:
+        d.update(type="thinlens", **lens.sensor_keys())
+    return d
+
+
 def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: int, height: int, spp: int,
-                     rfilter: str = "box", max_depth: int | None = None) -> dict:
+                     rfilter: str = "box", max_depth: int | None = None, lens=None,
+                     matte_sensor: bool = False) -> dict:
     """The ``mi.load_dict`` dict of one look with the face's parts in it.
 
     Parameters
@@ -181,6 +196,11 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
         Box + a fixed seed renders bit-identically run to run.
     max_depth : int, optional
         Path length; default the scene file's ``render.max_depth`` (6).
+    lens : facerender.render.lens.Lens, optional
+        A thin lens (depth of field); None: a pinhole.
+    matte_sensor : bool
+        Add ``matte_sensor``: the same camera with a box filter and one sample a pixel
+        (the Cryptomatte passes, :mod:`.cryptomatte`).
     """
     import mitsuba as mi
 
@@ -194,15 +214,11 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
         # facepath (JIT variants): every light at the first hit, 2.2x less noise than
         # path at equal spp in the studio look (docs/rendering.md); path in scalar ones.
         "integrator": integrator_dict(depth),
-        "sensor": {
-            "type": "perspective", "fov": float(camera.fov), "fov_axis": "y",
-            "near_clip": 0.01, "far_clip": 100.0,
-            "to_world": look_at(camera.origin, camera.target, camera.up),
-            "film": {"type": "hdrfilm", "width": int(width), "height": int(height), "pixel_format": "rgba",
-                     "component_format": "float32", "rfilter": {"type": rfilter}},
-            "sampler": sampler_dict(spp),
-        },
+        "sensor": sensor_dict(camera, width, height, spp, rfilter, lens),
     }
+    if matte_sensor:
+        d["matte_sensor"] = {**sensor_dict(camera, width, height, 1, "box", lens),
+                             "sampler": {"type": "independent", "sample_count": 1}}
     for name, shape in shapes.items():
         if name in d:
             raise ValueError(f"a part may not be called {name!r}")

@@ -10,6 +10,7 @@ import numpy as np
 from ..errors import InputError
 from .cache import LOCK, renderer_for
 from .exr import write_exr
+from .frame import render_frame
 from .renderer import as_camera
 from .settings import RenderSettings
 
@@ -42,12 +43,14 @@ def shoot(face, pose, settings: RenderSettings | None = None, camera=None) -> St
     with LOCK:
         r = renderer_for(face, settings)
         r.set_camera(r.default_camera if camera is None else as_camera(camera))
-        rgba, layers, shape = r.render_pose(full)
-        return Still(rgba, layers, r.header(full), r.camera, shape)
+        frame = render_frame(r, [full])
+        attrs = {**r.header(full), **frame.attrs}
+        return Still(frame.rgba, frame.layers, attrs, r.camera, frame.shape)
 
 
-def write_still(path, still: Still, attributes: dict | None = None) -> Path:
-    """Write ``still`` as ``.exr`` (RGBA, header + ``attributes``, AOV layers) or ``.png``."""
+def write_still(path, still: Still, attributes: dict | None = None, view: str = "srgb") -> Path:
+    """Write ``still`` as ``.exr`` (RGBA, header + ``attributes``, AOV layers) or ``.png``
+    (through the display transform ``view``, :data:`facerender.color.VIEWS`)."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix == ".exr":
@@ -55,12 +58,12 @@ def write_still(path, still: Still, attributes: dict | None = None) -> Path:
     if suffix == ".png":
         from ..color import write_png
 
-        return write_png(path, still.rgba)
+        return write_png(path, still.rgba, view)
     raise InputError(f"a still is written as .exr or .png, got {path.name!r}")
 
 
 def render_still(face, pose, out_path=None, settings: RenderSettings | None = None, camera=None,
-                 attributes: dict | None = None) -> np.ndarray:
+                 attributes: dict | None = None, view: str = "srgb") -> np.ndarray:
     """Render one pose of ``face`` to an image (:func:`shoot`), and write it if asked.
 
     Parameters
@@ -75,6 +78,8 @@ def render_still(face, pose, out_path=None, settings: RenderSettings | None = No
     camera : Camera or (origin, target, up, fov), optional
     attributes : dict, optional
         Extra EXR header attributes.
+    view : str
+        A PNG's display transform (:data:`facerender.color.VIEWS`; ``srgb`` the bare clip).
 
     Returns
     -------
@@ -85,5 +90,5 @@ def render_still(face, pose, out_path=None, settings: RenderSettings | None = No
         raise InputError(f"a still is written as .exr or .png, got {Path(out_path).name!r}")
     still = shoot(face, pose, settings, camera)
     if out_path is not None:
-        write_still(out_path, still, attributes)
+        write_still(out_path, still, attributes, view)
     return still.rgba
