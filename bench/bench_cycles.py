@@ -1,7 +1,7 @@
 """A clean frame sooner than Blender Cycles? Time to a relative RMSE of 0.02, each engine
 against its own high-spp reference, on one scene description.
 
-The scene is ours: the neutral face of the default rig in ``scenes/studio.toml`` at 256x256
+The scene is ours: the neutral face of the default rig in ``scenes/thesis.toml`` (round one's studio, the Phong skin) at 256x256
 (``BENCH_CYCLES_RES``), max depth 6, box filter. :func:`describe` turns the very dict that
 Mitsuba loads (``build_scene_dict``) into a description that ``bench/cycles_scene.py``
 builds in Blender (``bpy`` 4.5, run in its own interpreter, ``.venv-cycles``: it pins
@@ -164,7 +164,7 @@ class Ours:
         key = (spp, aovs)
         if key not in self._cache:
             self._cache.clear()
-            s = RenderSettings(width=self.res, height=self.res, spp=spp, scene="studio", rfilter="box", max_depth=6,
+            s = RenderSettings(width=self.res, height=self.res, spp=spp, scene="thesis", rfilter="box", max_depth=6,
                                aovs=aovs, aov_spp=min(spp, 16))
             self._cache[key] = FaceRenderer(self.face, s)
         return self._cache[key]
@@ -279,7 +279,7 @@ def main():
         scene_json = ours.description(tmp)
         key = _key(scene_json.read_bytes(), (tmp / "face.npz").read_bytes(), res)
         skin = ours.renderer(4).face.skin
-        print(f"cycles vs ours: studio, neutral face, {res}x{res}, {skin.n_vertices} vertices, "
+        print(f"cycles vs ours: thesis (round one's studio), neutral face, {res}x{res}, {skin.n_vertices} vertices, "
               f"{len(skin.faces)} triangles (both engines), max depth 6, box filter, {os.cpu_count()} CPUs; "
               f"target rel RMSE {TARGET}", flush=True)
         results = {}

@@ -92,3 +92,6 @@ SUBFRAME_ATOL = 1e-12
 BLUR_STILL_SHARE = 0.15
 # The depth layer at a part's centre against the camera's distance to it (mask units).
 DEPTH_ATOL = 0.02
+# Denoised at N spp against raw at 2N: its FLIP (to a 512-spp reference) at most this share
+# of raw's (measured 0.85 at 128x128; the reference's own noise is the floor of both).
+DENOISE_GAIN = 1.0

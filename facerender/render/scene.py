@@ -95,6 +95,10 @@ def _check(data, p):
     cam = data.get("camera")
     if not isinstance(cam, dict):
         raise InputError("missing [camera] table", p)
+    for key, lo, hi in (("focal_length", 1.0, 2000.0), ("sensor_width", 1.0, 100.0), ("mask_unit_mm", 1.0, 1e4),
+                        ("fstop", 0.5, 128.0), ("focus_distance", 1e-3, 1e4)):
+        if key in cam and not (isinstance(cam[key], (int, float)) and lo <= cam[key] <= hi):
+            raise InputError(f"camera.{key} must be a number in [{lo:g}, {hi:g}], got {cam[key]!r}", p)
     if cam.get("framing", "fit") == "fit":
         _vec(cam, "direction", p)
     else:
