@@ -38,7 +38,7 @@ def film_fov(camera_table: dict, aspect: float) -> float | None:
     """The vertical fov (degrees) of a scene's film camera, or None (the scene gives ``fov``).
 
     >>> round(film_fov({"focal_length": 85.0, "sensor_width": 24.89}, 2048 / 1080), 3)
-    8.839
+    8.83
     """
     if "focal_length" not in camera_table and "sensor_width" not in camera_table:
         return None
