@@ -162,24 +162,36 @@ class CryptoPass:
             self.materials.append(materials.get(name, "light" if shape.is_emitter() else name))
         self.integrator = mi.load_dict({"type": "aov", "aovs": "index:shape_index"})
         self.counts = None
+        #: Wall seconds since :meth:`reset`: Mitsuba's renders, and our counting and ranking.
+        self.timings = {"render": 0.0, "count": 0.0}
 
     def reset(self) -> None:
         self.counts = None
+        self.timings = {"render": 0.0, "count": 0.0}
 
     def add(self, samples: int, seed: int) -> None:
         """Render ``samples`` one-sample passes (seeds ``seed``, ``seed + 1``, ...) and count."""
+        import time
+
         mi = self._mi
         for i in range(int(samples)):
+            t0 = time.perf_counter()
             img = np.array(mi.render(self.scene, sensor=self.sensor, integrator=self.integrator, spp=1,
                                      seed=(int(seed) + i) % 2**32))
+            t1 = time.perf_counter()
+            self.timings["render"] += t1 - t0
             index = np.rint(img[..., 0]).astype(np.int64)  # 0: no hit, k: scene.shapes()[k - 1]
             k = len(self.names) + 1
             onehot = np.zeros(index.shape + (k,), np.uint16)
             np.put_along_axis(onehot, np.clip(index, 0, k - 1)[..., None], 1, axis=-1)
             self.counts = onehot if self.counts is None else self.counts + onehot
+            self.timings["count"] += time.perf_counter() - t1
 
     def layers(self) -> tuple[dict, dict]:
         """(layers {"CryptoObject00": (H, W, 4), ...}, header attributes) of the counts."""
+        import time
+
+        t0 = time.perf_counter()
         counts = self.counts[..., 1:]
         total = self.counts.sum(axis=-1)  # a miss counts: a half-covered edge pixel reads 0.5
         layers = {}
@@ -187,4 +199,5 @@ class CryptoPass:
             ids = np.array([name_id(n) for n in names], np.float32)
             layers.update(rank_layers(layer, counts, ids, total=total))
         attrs = {**header("CryptoObject", self.names), **header("CryptoMaterial", self.materials)}
+        self.timings["count"] += time.perf_counter() - t0
         return layers, attrs

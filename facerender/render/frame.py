@@ -135,4 +135,5 @@ def render_frame(renderer, poses) -> FrameImages:
         matte_layers, matte_attrs = r.crypto.layers()
         layers.update(matte_layers)
         attrs.update(matte_attrs)
+        t["mattes_render"], t["mattes_count"] = r.crypto.timings["render"], r.crypto.timings["count"]
     return FrameImages(rgba=beauty, layers=layers, attrs=attrs, shape=shape, timings=t)
