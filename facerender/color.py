@@ -137,5 +137,9 @@ def save_image(path: str | Path, image, **options) -> Path:
 
 def write_png(path: str | Path, rgba: np.ndarray, view: str = "srgb") -> Path:
     """Write the preview of a scene-linear frame through ``view`` (:func:`display8`; the
-    bare sRGB clip by default), with fast PNG compression."""
+    bare sRGB clip by default), with fast PNG compression; its pixels must be finite
+    (:func:`facerender.limits.check_finite`)."""
+    from .limits import check_finite
+
+    check_finite(np.asarray(rgba)[..., :3], f"{path}: pixels (not written)")
     return save_image(path, display8(rgba, view), compress_level=1)  # level 1: 4x faster than 6

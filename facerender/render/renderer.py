@@ -15,6 +15,7 @@ import numpy as np
 from .. import __version__
 from ..camera import Camera
 from ..errors import InputError
+from ..limits import check_finite
 from .exr import zipper_attr
 from .film import FilmLook, map_size_for
 from .lens import lens_for
@@ -36,6 +37,9 @@ class FaceRenderer:
     settings : RenderSettings
     camera : Camera or (origin, target, up, fov), optional
         None frames the rest face with the scene's camera.
+    spec : SceneSpec, optional
+        A scene already read (and changed: a stimulus view turns it,
+        :func:`facerender.render.views.turned_scene`); None loads ``settings.scene``.
 
     Raises
     ------
@@ -44,7 +48,7 @@ class FaceRenderer:
         another variant than ``settings.variant``.
     """
 
-    def __init__(self, face, settings: RenderSettings, camera=None):
+    def __init__(self, face, settings: RenderSettings, camera=None, spec=None):
         import mitsuba as mi
 
         self.variant = current_variant()
@@ -53,7 +57,7 @@ class FaceRenderer:
                                f"call facerender.render.setup({settings.variant!r}) first")
         self._mi = mi
         self.settings = settings
-        self.spec = load_scene(settings.scene)
+        self.spec = spec if spec is not None else load_scene(settings.scene)
         rest = face.shape(None)
         #: The scene's own framing of the rest face (``camera`` overrides it).
         self.default_camera = fit_camera(self.spec, rest.bounds(), settings.width / settings.height)
@@ -156,7 +160,10 @@ class FaceRenderer:
         """(H, W, 4) float32 RGBA of the scene as it is (the settings' spp and seed)."""
         st = self.settings
         img = self._mi.render(self.scene, spp=st.spp if spp is None else spp, seed=st.seed if seed is None else seed)
-        return np.array(img, dtype=np.float32)
+        rgba = np.array(img, dtype=np.float32)
+        check_finite(rgba, "the scene renders pixels that are not finite (check its radiance and camera)",
+                     self.spec.path)
+        return rgba
 
     def render_aovs(self, spp: int | None = None, seed: int | None = None) -> dict:
         """{name: (H, W, k)} from the aov-only pass ({} when no AOVs were asked for)."""
@@ -165,6 +172,7 @@ class FaceRenderer:
         img = np.array(self._mi.render(self.scene, integrator=self.aov_integrator,
                                        spp=self._aov_spp if spp is None else spp,
                                        seed=self.settings.seed if seed is None else seed), dtype=np.float32)
+        check_finite(img, "the scene's AOV pass gives values that are not finite", self.spec.path)
         out, i = {}, 0
         for name in self.settings.aov_layers:
             k = 1 if name == "depth" else 3
