@@ -50,15 +50,16 @@ class TestCryptomatteEncoding:
         assert json.loads(attrs[f"cryptomatte/{key}/manifest"]) == {"skin": cm.id_hex(cm.name_id("skin"))}
 
 
+@pytest.fixture(scope="module")
+def timeline():
+    from facerender.files.scr import read_script
+    from facerender.paths import data_dir
+
+    rig = load_rig()
+    return Timeline(read_script(data_dir() / "scripts" / "demo.scr", rig), rig)
+
+
 class TestSubframes:
-    @pytest.fixture(scope="class")
-    def timeline(self):
-        from facerender.files.scr import read_script
-        from facerender.paths import data_dir
-
-        rig = load_rig()
-        return Timeline(read_script(data_dir() / "scripts" / "demo.scr", rig), rig)
-
     def test_integer_times_are_the_frames(self, timeline):
         for k in (0, 1, 5, 10, 11, 37, len(timeline) - 1):
             assert timeline.pose_at(float(k)) == timeline.pose(k)

@@ -9,7 +9,8 @@ from facerender.errors import InputError
 from facerender.paths import scenes_dir
 from facerender.render.scene import load_scene
 
-STUDIO = (scenes_dir() / "studio.toml").read_text()
+# Round one's studio, kept as scenes/thesis.toml (the lines edited below are its own).
+STUDIO = (scenes_dir() / "thesis.toml").read_text()
 
 
 def edited(tmp_path, old, new):
