@@ -217,3 +217,45 @@ def test_denoised_beats_raw_at_twice_the_samples(face):
     flip_raw2, flip_raw4 = float(flip_map(ref, den.layers["raw"]).mean()), float(flip_map(ref, raw4).mean())
     flip_den = float(flip_map(ref, den.rgba).mean())
     assert flip_den < DENOISE_GAIN * flip_raw4 and flip_den < 0.75 * flip_raw2, (flip_den, flip_raw4, flip_raw2)
+
+
+class TestCommands:
+    @pytest.mark.slow
+    def test_pose_with_film_options_writes_the_layers(self, tmp_path, mitsuba_variant):
+        from facerender.cli import main
+        from facerender.render.exr import read_exr
+
+        out = tmp_path / "s.exr"
+        assert main(["pose", "12", "--scene", "facs", "--res", "32x32", "--spp", "2", "--density", "3000",
+                     "--mattes", "--denoise", "--fstop", "4", "--out", str(out)]) == 0
+        rgba, attrs, layers = read_exr(out)
+        assert {"raw", "depth", "normal", "albedo", "position", "CryptoObject00", "CryptoMaterial02"} <= set(layers)
+        assert attrs["denoised"] == "oidn" and attrs["fstop"] == 4.0
+        assert attrs[f"cryptomatte/{cm.layer_key('CryptoObject')}/name"] == "CryptoObject"
+        png = tmp_path / "s.png"
+        assert main(["pose", "12", "--scene", "facs", "--res", "32x32", "--spp", "2", "--density", "3000",
+                     "--view", "aces1", "--out", str(png)]) == 0 and png.is_file()
+
+    @pytest.mark.parametrize("argv, message", [
+        (["--shutter", "1.5"], "--shutter must be a fraction"),
+        (["--fstop", "0.1"], "--fstop must be an f-number"),
+        (["--view", "filmic"], "--view must be one of"),
+        (["--aov", "beauty"], "unknown AOV 'beauty'"),
+    ])
+    def test_bad_film_options(self, tmp_path, capsys, argv, message):
+        from facerender.cli import main
+        from facerender.paths import data_dir
+
+        rc = main(["render", str(data_dir() / "scripts" / "demo.scr"), "--out", str(tmp_path / "o"), *argv])
+        err = capsys.readouterr().err
+        assert rc == 2 and message in err and err.count("\n") == 1
+
+
+def test_display_transforms():
+    from facerender.color import display8, to_srgb8
+
+    px = np.array([[[0.18, 0.18, 0.18], [8.0, 8.0, 8.0], [0.0, 0.0, 0.0]]], np.float32)
+    aces, aces1, clip = display8(px, "aces"), display8(px, "aces1"), display8(px, "srgb")
+    assert np.array_equal(clip, to_srgb8(px))
+    assert clip[0, 1, 0] == 255 and aces[0, 1, 0] < 255 and aces1[0, 1, 0] < 255  # highlights roll off
+    assert aces[0, 2].max() <= 1 and aces[0, 0, 0] < aces[0, 1, 0]  # black stays black; monotone
