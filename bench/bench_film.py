@@ -63,11 +63,16 @@ def film_frame(face, out: Path) -> dict:
     t0 = time.perf_counter()
     worker = RenderWorker(face, settings, "demo.scr")
     load = time.perf_counter() - t0
-    jobs, _ = plan_frames(tl, [14, 15], "exr", out, shutter=settings.shutter, motion_samples=settings.motion_samples)
+    jobs, _ = plan_frames(tl, [15], "exr", out, shutter=settings.shutter, motion_samples=settings.motion_samples)
     sink = FrameSink(out, True, [15], len(tl))
-    worker(jobs[0])  # kernels compiled, maps made: not timed
+    # Compile every kernel (beauty, aov pass, Cryptomatte) at one sample, not timed.
+    r = worker.renderer
+    r.update(r.face.shape(jobs[0].pose))
+    r.render_beauty(1, 5)
+    r.render_aovs(1, 5)
+    r.crypto.add(1, 5)
     c0, w0 = time.process_time(), time.perf_counter()
-    res = worker(jobs[1])
+    res = worker(jobs[0])
     wall, cpu = time.perf_counter() - w0, time.process_time() - c0
     tw = time.perf_counter()
     sink.write(res)

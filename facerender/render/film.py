@@ -30,6 +30,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .skin_maps import BASE_ALBEDO as BASE
+
 __all__ = ["FilmLook", "map_size_for", "FILM_MATERIALS", "SKIN_MATERIALS", "skin_material", "film_skin_bsdf", "tangent_flip",
            "BROAD_ALPHA", "SHARP_ALPHA", "SKIN_IOR"]
 
@@ -99,11 +101,7 @@ def film_skin_bsdf(maps, wrinkle_map: np.ndarray) -> dict:
     spec = _bitmap(mi, (0.55 + 0.45 * maps.oil)[..., None])
     sharp = _bitmap(mi, (0.10 + 0.30 * maps.oil)[..., None])
 
-    def lobe(alpha):
-        return {"type": "roughplastic", "distribution": "beckmann", "alpha": alpha, "int_ior": SKIN_IOR,
-                "diffuse_reflectance": albedo, "specular_reflectance": spec}
-
-    core = {"type": "blendbsdf", "weight": sharp, "broad": lobe(BROAD_ALPHA), "sharp": lobe(SHARP_ALPHA)}
+    core = _lobes(albedo, spec, sharp)
     ru, rv = maps.pore_repeat
     pores = {"type": "normalmap", "bsdf": core,
              "normalmap": _bitmap(mi, maps.pores, "repeat", mi.ScalarTransform4f().scale([ru, rv, 1.0]))}
@@ -122,6 +120,20 @@ def _film(rgb, alpha, ior=SKIN_IOR, twosided=True):
         bsdf = _coat(rgb, alpha, ior)
         return {"type": "twosided", "material": bsdf} if twosided else bsdf
     return build
+
+
+def _lobes(albedo, spec=1.0, sharp=0.25) -> dict:
+    """The two specular lobes over one diffuse base (textures or constants)."""
+    def value(v):
+        return v if not isinstance(v, (float, int, np.ndarray)) else {"type": "rgb", "value": np.broadcast_to(
+            np.asarray(v, float), (3,)).tolist()}
+
+    def lobe(alpha):
+        return {"type": "roughplastic", "distribution": "beckmann", "alpha": alpha, "int_ior": SKIN_IOR,
+                "diffuse_reflectance": value(albedo), "specular_reflectance": value(spec)}
+
+    weight = sharp if not isinstance(sharp, (float, int)) else float(sharp)
+    return {"type": "blendbsdf", "weight": weight, "broad": lobe(BROAD_ALPHA), "sharp": lobe(SHARP_ALPHA)}
 
 
 #: material name -> builder(scene spec, shape, variant) for the film look's other parts,
@@ -174,6 +186,8 @@ class FilmLook:
         from .materials import part_bsdf
 
         if part.material == "skin" and self.skin == "film":
+            if part.name != "skin":  # skin beyond the mask (the head): its own (u, v), no zones
+                return {"type": "twosided", "material": _lobes(np.clip(np.asarray(BASE) * DIFFUSE_GAIN, 0, 0.95))}
             img, _ = self.wrinkles.normal_map(self.face.pose(None))
             return film_skin_bsdf(self.maps, img)
         if self.skin == "film" and part.material in FILM_MATERIALS:
