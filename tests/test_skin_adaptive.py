@@ -121,8 +121,10 @@ class TestAccuracy:
 @pytest.mark.slow
 class TestRendered:
     def test_same_silhouette_trims_and_shading(self, mitsuba_variant):
-        """Studio at 96x96 through the renderer, adaptive against uniform, same seed: the
-        coverage (silhouette and holes) of every pixel, and FLIP."""
+        """Round one's studio (thesis.toml: the untextured skin, so FLIP sees the
+        tessellation, not the film skin's texture lookups) at 96x96 through the renderer,
+        adaptive against uniform, same seed: the coverage (silhouette and holes) of every
+        pixel, and FLIP."""
         import mitsuba as mi
 
         from facerender.face import Face
@@ -134,7 +136,7 @@ class TestRendered:
         face = Face(load_rig())
         out = {}
         for adapt in (False, True):
-            r = FaceRenderer(face, RenderSettings(width=96, height=96, spp=16, adaptive=adapt))
+            r = FaceRenderer(face, RenderSettings(width=96, height=96, spp=16, adaptive=adapt, scene="thesis"))
             out[adapt] = r.render_pose(None)[0]
             out[adapt, "tris"] = len(r.face.skin.faces)
             d, _ = r.scene_dict(r.face.shape(None))

@@ -18,9 +18,9 @@ names: ``skin``, ``eye``, ``cavity``, ``backdrop``, ``light``):
 
 Coverage is measured by :class:`CryptoPass`: ``samples`` renders of Mitsuba's ``aov``
 integrator with ``shape_index`` at 1 sample a pixel through a box-filtered sensor, so each
-render gives every pixel exactly one sample's shape (the index into ``scene.shapes()``,
-1-based; 0 is nothing hit), through the same lens (depth of field) and, across sub-frames,
-the same motion as the beauty.
+render gives every pixel exactly one sample's shape (:func:`_shape_index`: Dr.Jit's
+registry id of the shape in JIT variants; 0 is nothing hit), through the same lens (depth
+of field) and, across sub-frames, the same motion as the beauty.
 """
 
 from __future__ import annotations
@@ -135,6 +135,20 @@ def decode(layers: dict, attrs: dict, layer: str, name: str) -> np.ndarray:
     return out
 
 
+def _shape_index(mi, shape, k: int) -> int:
+    """What the ``shape_index`` AOV reports for ``shape`` (the ``k``-th of the scene).
+
+    Mitsuba writes ``reinterpret_array<UInt32>(si.shape)``: in JIT variants the shape's id
+    in Dr.Jit's registry (the order shapes were made in the process, not the scene's order);
+    in scalar variants the scene's 1-based order.
+    """
+    if hasattr(mi, "ShapePtr"):
+        import drjit as dr
+
+        return int(dr.reinterpret_array(mi.UInt32, mi.ShapePtr(shape))[0])
+    return k + 1
+
+
 class CryptoPass:
     """Counts which shape each sample sees, over any number of renders; then the layers.
 
@@ -156,10 +170,15 @@ class CryptoPass:
         self.sensor = sensor
         self.names = []
         self.materials = []
-        for shape in scene.shapes():
+        index = []
+        for k, shape in enumerate(scene.shapes()):
             name = shape.id()
             self.names.append(name)
             self.materials.append(materials.get(name, "light" if shape.is_emitter() else name))
+            index.append(_shape_index(mi, shape, k))
+        # shape_index -> column of the counts (0: nothing hit, or a shape not in the scene)
+        self._column = np.zeros(max(index) + 1, np.int64)
+        self._column[index] = np.arange(1, len(index) + 1)
         self.integrator = mi.load_dict({"type": "aov", "aovs": "index:shape_index"})
         self.counts = None
         #: Wall seconds since :meth:`reset`: Mitsuba's renders, and our counting and ranking.
@@ -180,7 +199,8 @@ class CryptoPass:
                                      seed=(int(seed) + i) % 2**32))
             t1 = time.perf_counter()
             self.timings["render"] += t1 - t0
-            index = np.rint(img[..., 0]).astype(np.int64)  # 0: no hit, k: scene.shapes()[k - 1]
+            raw = np.rint(img[..., 0]).astype(np.int64)
+            index = self._column[np.where((raw >= 0) & (raw < len(self._column)), raw, 0)]  # 0: nothing
             k = len(self.names) + 1
             onehot = np.zeros(index.shape + (k,), np.uint16)
             np.put_along_axis(onehot, np.clip(index, 0, k - 1)[..., None], 1, axis=-1)
