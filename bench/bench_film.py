@@ -36,7 +36,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "bench" / "results"
-TARGET = 0.05
+TARGET = 0.02
 LADDER = (4, 16, 64, 256)
 
 
@@ -122,9 +122,11 @@ def _description(bc, r, folder):
 
 
 def _at_target(spps, flips, times):
+    """The spp where FLIP crosses TARGET (log-log between neighbours) and the seconds there
+    (log-log between the same neighbours' times)."""
     spp, extra = bc_spp_at(spps, flips)
-    b, a = np.polyfit(np.asarray(spps, float), np.asarray(times, float), 1)
-    return spp, float(a + b * spp), extra
+    t = float(np.exp(np.interp(np.log(spp), np.log(np.asarray(spps, float)), np.log(np.asarray(times, float)))))
+    return spp, t, extra
 
 
 def bc_spp_at(spps, errs):
