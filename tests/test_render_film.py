@@ -89,8 +89,10 @@ class TestWrinkles:
         img, _ = wrinkles.normal_map(rest)
         assert (img == np.float32(0.5))[..., :2].all() and (img[..., 2] == 1).all()
 
-    @pytest.mark.parametrize("au", ["AU1", "AU2", "AU4", "AU12"])
+    @pytest.mark.parametrize("au", ["AU1", "AU2", "AU4", "AU6", "AU9", "AU11", "AU12", "AU17"])
     def test_rises_with_its_au(self, rig, wrinkles, au):
+        if au not in {k[0] for k in rig.zipper_keys()}:
+            pytest.skip(f"the rig has no {au}")
         key = (au, 0)
         prev = 0.0
         for level in "ABCDE":
@@ -101,8 +103,9 @@ class TestWrinkles:
         # only its own wrinkles move
         mine = [w for w in wrinkles.wrinkles if au in w.aus]
         pose = {key: rig.zipmax(key)}
+        medial = len(rig.action_unit(au).sides) == 1  # a MEDIAL AU drives both sides' wrinkles
         for w in wrinkles.wrinkles:
-            assert (wrinkle_weight(w, pose, rig) > 0) == (w in mine and w.side == 0)
+            assert (wrinkle_weight(w, pose, rig) > 0) == (w in mine and (w.side == 0 or medial))
 
     def test_left_au_wrinkles_the_left_half(self, rig, wrinkles):
         from facerender.render.surface_grid import surface_grid

@@ -14,10 +14,10 @@ from pathlib import Path
 
 from ..errors import InputError, shorten
 
-HELP = ("check .spl, .au, .mus, .file, .scr, .toml (scene, timeline, design) and .csv (AU track) files with "
-        "the loaders' own checks; print FILE:LINE: what was expected")
+HELP = ("check .spl, .au, .mus, .hinge, .file, .scr, .toml (scene, timeline, design) and .csv (AU track) files "
+        "with the loaders' own checks; print FILE:LINE: what was expected")
 
-SUFFIXES = (".spl", ".au", ".mus", ".file", ".scr", ".toml", ".csv")
+SUFFIXES = (".spl", ".au", ".mus", ".hinge", ".file", ".scr", ".toml", ".csv")
 
 
 def add_arguments(p):
@@ -75,6 +75,10 @@ def read_any(path: Path, rig_path: Path | None = None, source_fps: float | None 
         from ..files.mus import read_mus
 
         return read_mus(path)
+    if suffix == ".hinge":
+        from ..files.hinge import read_hinge
+
+        return read_hinge(path)
     if suffix == ".file":
         from ..files.rig import load_rig
 

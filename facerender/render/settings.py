@@ -119,11 +119,12 @@ class RenderSettings:
 
 _FILM_LAYERS = ("depth", "normal", "albedo", "position", "cryptomatte")
 
-#: ``--preset``: preview (make demo: ~96 frames in a few minutes on two cores), final,
+#: ``--preset``: preview (make demo: ~96 frames in a few minutes on two cores; 9 spp with
+#: facepath is less noisy than 16 with path was, docs/rendering.md), final,
 #: film (DCI 2K at 24 fps: denoised, a 180-degree shutter, depth of field at f/2.8, every
 #: matte) and 4k (DCI 4K, the same).
 PRESETS = {
-    "preview": dict(width=320, height=320, spp=16, rfilter="box", max_depth=4, density=16_000),
+    "preview": dict(width=320, height=320, spp=9, rfilter="box", max_depth=4, density=16_000),
     "final": dict(width=1024, height=1024, spp=256, rfilter="gaussian", aovs=("depth", "normal", "albedo"),
                   aov_spp=16),
     "film": dict(width=2048, height=1080, spp=64, rfilter="gaussian", aovs=_FILM_LAYERS, aov_spp=16,
