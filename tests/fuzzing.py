@@ -2,8 +2,8 @@
 read it, and judge what they did (issue 16).
 
 Every input format is a seed: the bundled data (``data/``: .spl, .au, .mus, .file, .scr,
-timelines), the scene files (``scenes/``) and ``tests/data/fuzz/`` (a stimulus design,
-OpenFace and py-feat AU tracks). A case copies ``data/`` (and the seed) into a fresh
+timelines), the scene files (``scenes/``), ``tests/data/fuzz/`` (a stimulus design,
+OpenFace and py-feat AU tracks) and the regression manifest (``tests/regress.toml``). A case copies ``data/`` (and the seed) into a fresh
 folder, applies one mutation (:data:`MUTATIONS`: extreme numbers, bad tokens, deleted,
 doubled or swapped tokens and lines, truncation, bytes that are not UTF-8, a FIFO or a
 device in the file's place), then runs ``validate`` on it and the command that uses it
@@ -142,6 +142,7 @@ def seeds(scenes: bool = True) -> list[Seed]:
         out.append(Seed(f"tracks/{name}", (("validate", "{F}", "--rig", "{D}/rig/face.file", *fps), _track(*fps)),
                         EXTRA / name))
     out.append(Seed("designs/design.toml", (("validate", "{F}", "--rig", "{D}/rig/face.file"),), EXTRA / "design.toml"))
+    out.append(Seed("manifests/regress.toml", (("validate", "{F}"),), ROOT / "tests" / "regress.toml"))
     if scenes:
         for p in sorted((ROOT / "scenes").glob("*.toml")):
             out.append(Seed(f"scenes/{p.name}", (
@@ -151,6 +152,14 @@ def seeds(scenes: bool = True) -> list[Seed]:
     return out
 
 
+def fmt(seed: Seed) -> str:
+    """The format of a seed's file: its suffix, a TOML file by what it is."""
+    ext = seed.rel.rsplit(".", 1)[-1]
+    if ext != "toml":
+        return ext
+    return {"scenes": "scene", "designs": "design", "manifests": "manifest"}.get(seed.rel.split("/")[0], "timeline")
+
+
 @dataclass
 class Outcome:
     """What one command did."""
@@ -158,7 +167,7 @@ class Outcome:
     argv: list
     rc: int | None  # None: it ran past the time limit
     stderr: str
-    verdict: str = "ok"  # ok, traceback, hang, exit1, bad-message, warning, nonfinite, validate-lied
+    verdict: str = "ok"  # ok, traceback, hang, exit1, bad-message, no-line, warning, nonfinite, validate-lied
 
     @property
     def bad(self) -> bool:
@@ -234,7 +243,13 @@ def _finite_output(out: Path) -> str | None:
     return None
 
 
-def judge(argv, rc, text, out: Path) -> str:
+# Messages about a whole file, which name no line: it is missing, not a regular file, too big.
+_WHOLE_FILE = re.compile(r"not found|to be a regular file|bytes; the limit|cannot read")
+
+
+def judge(argv, rc, text, out: Path, target: Path | None = None) -> str:
+    """The verdict on one command: ``ok``, or what went wrong (a message about the
+    mutated file ``target`` must name its line, unless it is about the whole file)."""
     if rc is None:
         return "hang"
     if "Traceback" in text:
@@ -249,6 +264,9 @@ def judge(argv, rc, text, out: Path) -> str:
         if len(said) != 1 or len(said[0]) > 600:
             return "bad-message"
         del last
+        if target is not None and f" {target}:" in said[0] and not _WHOLE_FILE.search(said[0]) \
+                and not re.search(rf" {re.escape(str(target))}:\d+: ", said[0]):
+            return "no-line"
     if rc == 0:
         bad = _finite_output(out)
         if bad:
@@ -291,7 +309,7 @@ def run_case(seed: Seed, rng: random.Random, work: Path, timeout: float = 20.0, 
         out.mkdir(exist_ok=True)
         argv = [a.replace("{F}", str(target)).replace("{D}", str(data)).replace("{O}", str(out)) for a in template]
         rc, text = runner(argv, timeout)
-        verdict = judge(argv, rc, text, out)
+        verdict = judge(argv, rc, text, out, target)
         if verdict == "ok" and argv[0] == "validate":
             validated = rc
         elif verdict == "ok" and validated == 0 and rc == 2:
@@ -303,16 +321,22 @@ def run_case(seed: Seed, rng: random.Random, work: Path, timeout: float = 20.0, 
 
 def fuzz(n: int, seed: int = 16, work: Path | None = None, scenes: bool = True, runner=run_cli,
          timeout: float = 20.0, progress=None, only: str | None = None) -> list[Case]:
-    """``n`` cases, round-robin over the seeds (those whose file matches the regular
-    expression ``only``), from a fixed random seed."""
+    """``n`` cases, from a fixed random seed: round-robin over the formats
+    (:func:`fmt`), and within a format over its files (those matching the regular
+    expression ``only``)."""
     import tempfile
 
     rng = random.Random(seed)
     pool = [s for s in seeds(scenes) if only is None or re.search(only, s.rel)]
+    groups: dict = {}  # one turn a format, then the next file of that format
+    for s in pool:
+        groups.setdefault(fmt(s), []).append(s)
+    order = sorted(groups)
     base = Path(work or tempfile.mkdtemp(prefix="fuzz"))
     cases = []
     for i in range(n):
-        s = pool[i % len(pool)]
+        group = groups[order[i % len(order)]]
+        s = group[(i // len(order)) % len(group)]
         cases.append(run_case(s, rng, base / "case", timeout, runner))
         if progress:
             progress(i, cases[-1])
