@@ -30,7 +30,10 @@ def add_arguments(p):
     g.add_argument("--spp", type=int, default=64)
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--variant", metavar="NAME", help="Mitsuba variant (default llvm_ad_rgb, else scalar_rgb)")
-    g.add_argument("--aov", metavar="LIST", help="extra EXR layers: depth,normal,albedo")
+    g.add_argument("--aov", metavar="LIST", help="extra EXR layers: depth,normal,albedo,position,cryptomatte")
+    from .options import add_film_arguments
+
+    add_film_arguments(g, shutter=False)
 
 
 def run(args) -> int:
@@ -51,10 +54,12 @@ def run(args) -> int:
         from ..render.settings import RenderSettings
 
         load_scene(args.scene)  # a bad scene file stops here, before any work
+        from .options import film_settings, parse_aovs
+
         w, h = parse_res(args.res)
-        aovs = tuple(a for a in (args.aov or "").split(",") if a)
-        settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, scene=args.scene, aovs=aovs,
-                                  variant=args.variant, density=density)
+        base = dict(width=w, height=h, spp=args.spp, seed=args.seed, scene=args.scene,
+                    aovs=parse_aovs(args.aov) or (), variant=args.variant, density=density)
+        settings = RenderSettings(**film_settings(args, base))
     face = load_face(args.rig, density, args.combine)
     pose = face.pose(args.expr)
     for emotion, term in left_out(args.expr, face.rig):
@@ -73,6 +78,8 @@ def run(args) -> int:
     from ..render.still import render_still
 
     setup(args.variant)
-    render_still(face, pose, args.out, settings)
+    from ..color import DEFAULT_VIEW
+
+    render_still(face, pose, args.out, settings, view=args.view or DEFAULT_VIEW)
     print(f"wrote {args.out}")
     return 0
