@@ -10,7 +10,7 @@ from facerender.camera import project
 from facerender.files.rig import load_rig
 from facerender.motion import Timeline
 from facerender.render import cryptomatte as cm
-from tolerances import BLUR_STILL_SHARE, DENOISE_GAIN, DEPTH_ATOL, MATTE_CENTRE_MIN, SUBFRAME_ATOL
+from tolerances import BLUR_STILL_SHARE, DENOISE_GAIN, DENOISE_REF_SPP, DENOISE_SPP, DEPTH_ATOL, MATTE_CENTRE_MIN, SUBFRAME_ATOL
 
 # The Cryptomatte specification repository's sidecar manifest sample
 # (sample_images/debug_images/sidecar_manifest.crypto_asset.json): names and their ids.
@@ -192,31 +192,32 @@ class TestRenderedFrame:
 
 
 @pytest.mark.slow
-def test_denoised_beats_raw_at_twice_the_samples(face):
-    """FLIP against a 512-spp reference (96x96, facs): 2 spp denoised with the albedo and
-    normal AOVs is closer than 4 spp raw (and far closer than 2 spp raw); the raw beauty is
-    kept as the ``raw`` layer. (The issue asked for 8x the samples: on images this small
-    OIDN gains 2-4x, docs/rendering.md gives the measured table; bench_film measures it
-    against a 4096-spp reference.)"""
+def test_denoised_beats_raw_at_eight_times_the_samples(face):
+    """FLIP against a 576-spp reference (96x96, studio, 1+2): 4 spp denoised with the
+    albedo and normal AOVs is closer than the raw frame at 32 spp, 8x the samples (the
+    issue's Must-show; DENOISE_GAIN gives the measured numbers), and far closer than its
+    own raw beauty, which is kept as the ``raw`` layer."""
     from facerender.lookdev.metrics import flip_map
     from facerender.render.frame import render_frame
     from facerender.render.renderer import FaceRenderer
     from facerender.render.settings import RenderSettings
 
-    base = dict(width=96, height=96, scene="facs", rfilter="box", aov_spp=16)
+    base = dict(width=96, height=96, scene="studio", rfilter="box", aov_spp=16)
     pose = face.pose("1+2")
 
     def frame(spp, seed, **kw):
         return render_frame(FaceRenderer(face, RenderSettings(spp=spp, seed=seed, **base, **kw)), [pose])
 
-    ref = frame(512, 999).rgba
-    raw4 = frame(4, 1).rgba
-    den = frame(2, 1, denoise=True)
+    ref = frame(DENOISE_REF_SPP, 999).rgba
+    raw8x = frame(8 * DENOISE_SPP, 1).rgba
+    den = frame(DENOISE_SPP, 1, denoise=True)
     assert "raw" in den.layers and not np.array_equal(den.layers["raw"], den.rgba)
     assert np.isfinite(den.rgba).all() and den.rgba.min() >= 0
-    flip_raw2, flip_raw4 = float(flip_map(ref, den.layers["raw"]).mean()), float(flip_map(ref, raw4).mean())
+    flip_raw, flip_raw8x = float(flip_map(ref, den.layers["raw"]).mean()), float(flip_map(ref, raw8x).mean())
     flip_den = float(flip_map(ref, den.rgba).mean())
-    assert flip_den < DENOISE_GAIN * flip_raw4 and flip_den < 0.75 * flip_raw2, (flip_den, flip_raw4, flip_raw2)
+    print(f"FLIP denoised {DENOISE_SPP} spp {flip_den:.4f}, raw {8 * DENOISE_SPP} spp {flip_raw8x:.4f}, "
+          f"raw {DENOISE_SPP} spp {flip_raw:.4f}")
+    assert flip_den < DENOISE_GAIN * flip_raw8x and flip_den < 0.6 * flip_raw, (flip_den, flip_raw8x, flip_raw)
 
 
 class TestCommands:

@@ -113,8 +113,16 @@ SUBFRAME_ATOL = 1e-12
 BLUR_STILL_SHARE = 0.15
 # The depth layer at a part's centre against the camera's distance to it (mask units).
 DEPTH_ATOL = 0.02
-# Denoised at N spp against raw at 2N: its FLIP (to a 512-spp reference) at most this share
-# of raw's (measured 0.85 at 128x128; the reference's own noise is the floor of both).
+# Denoised at DENOISE_SPP against the raw frame at 8x the samples (96x96, studio, 1+2):
+# FLIP to a DENOISE_REF_SPP reference, at most this share of raw's: the claim itself.
+# Measured: denoised 4 spp 0.0505, raw 32 spp 0.0535 (x0.94), raw 4 spp 0.1003; the 576-spp
+# reference is 0.0067 from a 4096-spp one, against which the three read 0.0505 / 0.0537 /
+# 0.1005: its own noise is not the floor. The pipeline renders 32 spp with the independent
+# sampler (not a square: scene.sampler_dict); against stratified 64 spp (0.018) 8 spp
+# denoised (0.040) loses at this size, and at 64x64 4 vs 32 does too (0.061 / 0.055):
+# OIDN's floor on pixels this large is the pore and wrinkle texture it smooths away.
+DENOISE_SPP = 4
+DENOISE_REF_SPP = 576
 DENOISE_GAIN = 1.0
 # EXR header attributes are float32: a zipper length read back from a frame's header.
 EXR_ATTR_RTOL = 1e-6
