@@ -60,6 +60,25 @@ ZONE_IN = 0.8
 # than light from the other, relative to the neutral face, by at least this factor.
 WRINKLE_TILT_GAIN = 1.1
 
+# --- the skin's shell (tests/test_face_shell.py) -----------------------------------------
+# A 2 mm shell's volume against its outer area times the thickness: the inner surface is
+# smaller where the skin is convex and larger where concave.
+SHELL_VOLUME_RTOL = 0.05
+# Where a pose bunches the skin into ridges tighter than the shell's thickness (the brows
+# of 1+2, the glabella of 4) the inner copy folds: at most this share of the shell's
+# triangles (measured at 2 mm: 14 of 11,712 for 1+2+4+6+9+12+17, 6 for 1+2, 0 at rest;
+# at 3 mm 51, 30, 0).
+SHELL_FOLD_MAX_SHARE = 0.005
+# The inner surface's depth below the outer (mask units; float32 positions).
+SHELL_DEPTH_ATOL = 1e-6
+
+# --- the sss skin (tests/test_render_sss.py) ----------------------------------------------
+# Lit only from behind (tests/data/scenes/backlit.toml, 48x48, 16 spp), the sss skin's
+# image is at least this many times the film skin's: the rims let the light through
+# (measured x2.4: 0.194 against 0.080; x3.4 at 96x96, 64 spp, where the glow shows on the
+# border's outline, the upper rims of the eye openings and the nostrils).
+SSS_BACKLIT_GAIN = 2.0
+
 # --- parts (head, lids, lips, teeth, strands) and the canonical face -----------------
 # A similarity fit of exact, transformed points recovers them (float64 SVD).
 FIT_ATOL = 1e-9

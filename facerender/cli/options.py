@@ -93,6 +93,9 @@ def add_film_arguments(p, shutter: bool = True) -> None:
                    help="depth of field: a thin lens at f/N focused on the eyes (the scene's focal length)")
     p.add_argument("--mattes", action="store_true",
                    help="Cryptomatte (object, material) and depth, normal, albedo, position layers")
+    p.add_argument("--sss", action="store_true",
+                   help="subsurface scattering: the skin as a shell around a scattering medium, rendered with "
+                        "volpath (a final-quality option; several times a frame's cost, docs/rendering.md)")
     if shutter:
         p.add_argument("--shutter", type=float, metavar="FRACTION",
                        help="motion blur: the shutter open this fraction of a frame (0.5 = 180 degrees)")
@@ -109,6 +112,8 @@ def film_settings(args, base: dict) -> dict:
         out["fstop"] = args.fstop
     if getattr(args, "shutter", None) is not None:
         out["shutter"] = args.shutter
+    if getattr(args, "sss", False):
+        out["sss"] = True
     if getattr(args, "mattes", False):
         have = tuple(out.get("aovs", ()))
         out["aovs"] = have + tuple(a for a in MATTE_LAYERS if a not in have)

@@ -35,8 +35,9 @@ from .skin_maps import BASE_ALBEDO as BASE
 __all__ = ["FilmLook", "map_size_for", "FILM_MATERIALS", "SKIN_MATERIALS", "skin_material", "film_skin_bsdf", "tangent_flip",
            "BROAD_ALPHA", "SHARP_ALPHA", "SKIN_IOR"]
 
-#: The skin materials a scene may name.
-SKIN_MATERIALS = ("facephong", "film")
+#: The skin materials a scene may name (``sss``: the film skin's relief on a shell around a
+#: scattering medium, :mod:`.sss`).
+SKIN_MATERIALS = ("facephong", "film", "sss")
 BROAD_ALPHA = 0.45
 SHARP_ALPHA = 0.22
 SKIN_IOR = 1.44
@@ -162,18 +163,28 @@ class FilmLook:
     variant : str
     map_size : int
         Texels a side of the albedo, oil and wrinkle maps (:func:`map_size_for`).
+    sss : bool
+        Render the skin as the ``sss`` material whatever the scene's (``--sss``).
     """
 
-    def __init__(self, spec, face, variant: str, map_size: int = 1024):
+    def __init__(self, spec, face, variant: str, map_size: int = 1024, sss: bool = False):
         from .skin_maps import PORE_TILE
 
         self.spec = spec
         self.face = face
         self.variant = variant
-        self.skin = skin_material(spec)
-        self.maps = self.wrinkles = None
+        self.skin = "sss" if sss else skin_material(spec)
+        self.maps = self.wrinkles = self.shells = None
         self._param = None
-        if self.skin == "film":
+        if self.skin == "sss":
+            from .lens import MASK_UNIT_MM
+            from .sss import THICKNESS_MM, SkinShells
+
+            mm = float(spec.data.get("camera", {}).get("mask_unit_mm", MASK_UNIT_MM))
+            thickness = float(spec.data.get("skin", {}).get("thickness_mm", THICKNESS_MM)) / mm
+            #: The shelled parts' shell topologies (``sss`` only), else None.
+            self.shells = SkinShells(face.shape(None), thickness)
+        if self.skin in ("film", "sss"):
             from .skin_maps import cached_skin_maps
             from .wrinkles import WrinkleMaps
 
@@ -185,14 +196,43 @@ class FilmLook:
         """The BSDF dict of one part in this look."""
         from .materials import part_bsdf
 
-        if part.material == "skin" and self.skin == "film":
+        if self.shells is not None and part.name in self.shells:
+            from .sss import sss_bsdf
+
+            if part.name != "skin":  # a head: its own (u, v), no pores or wrinkles
+                return sss_bsdf()
+            img, _ = self.wrinkles.normal_map(self.face.pose(None))
+            return sss_bsdf(self.maps, img)
+        if part.material == "skin" and self.skin in ("film", "sss"):
             if part.name != "skin":  # skin beyond the mask (the head): its own (u, v), no zones
                 return {"type": "twosided", "material": _lobes(np.clip(np.asarray(BASE) * DIFFUSE_GAIN, 0, 0.95))}
             img, _ = self.wrinkles.normal_map(self.face.pose(None))
             return film_skin_bsdf(self.maps, img)
-        if self.skin == "film" and part.material in FILM_MATERIALS:
+        if self.skin in ("film", "sss") and part.material in FILM_MATERIALS:
             return FILM_MATERIALS[part.material](self.spec, shape, self.variant)
         return part_bsdf(part.material, self.spec, shape, self.variant)
+
+    def medium(self, part) -> dict | None:
+        """The interior medium dict of a shelled part (``sss``), else None."""
+        if self.shells is None or part.name not in self.shells:
+            return None
+        from .lens import MASK_UNIT_MM
+        from .sss import medium_dict
+
+        name = self.spec.data.get("skin", {}).get("medium", "skin1")
+        return medium_dict(name, float(self.spec.data.get("camera", {}).get("mask_unit_mm", MASK_UNIT_MM)))
+
+    def shaped(self, parts: dict) -> dict:
+        """{name: shape} of a frame as this look renders it (the shelled parts' shells)."""
+        return parts if self.shells is None else self.shells.parts(parts)
+
+    def integrator(self, max_depth: int) -> dict | None:
+        """The integrator this look needs (``volpath`` for ``sss``), or None: the scene's."""
+        if self.skin != "sss":
+            return None
+        from .sss import volpath_dict
+
+        return volpath_dict(max_depth)
 
     def attach(self, scene) -> None:
         """Find the wrinkle map's texture in the loaded ``scene`` (film skin only)."""

@@ -34,9 +34,12 @@ class SceneMesh:
         The first frame's shape.
     bsdf : dict
         A ``mi.load_dict`` BSDF dict.
+    interior : dict, optional
+        A medium's ``mi.load_dict`` dict: the mesh is a closed surface around it
+        (:mod:`.sss`).
     """
 
-    def __init__(self, name: str, uv, faces, positions, normals, bsdf: dict):
+    def __init__(self, name: str, uv, faces, positions, normals, bsdf: dict, interior: dict | None = None):
         import mitsuba as mi
 
         uv = np.asarray(uv, np.float32)
@@ -46,6 +49,8 @@ class SceneMesh:
             raise ValueError(f"face index {int(faces.max())} out of range for {n} vertices")
         props = mi.Properties()
         props["bsdf"] = mi.load_dict(bsdf)
+        if interior is not None:
+            props["interior"] = mi.load_dict(interior)
         self.name = name
         self.vertex_count = n
         self.mesh = mi.Mesh(name, n, f, props=props, has_vertex_normals=True, has_vertex_texcoords=True)

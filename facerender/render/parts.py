@@ -27,16 +27,18 @@ def sphere_transform(shape: SphereShape):
     return look_at(c, c + np.asarray(shape.forward, float), shape.up) @ mi.ScalarTransform4f().scale(float(shape.radius))
 
 
-def part_shape(name: str, shape, bsdf: dict):
+def part_shape(name: str, shape, bsdf: dict, interior: dict | None = None):
     """A ``mi.load_dict`` shape (a dict, or a :class:`SceneMesh`'s ``mi.Mesh``) for one
     part's ``shape``; returns ``(entry, mover)``, the mover setting the shape's
     parameters per frame (:class:`SceneMesh`, :class:`SceneSphere`) or None (a card
-    never moves)."""
+    never moves). ``interior``: a medium dict inside a (closed) mesh."""
     import mitsuba as mi
 
     if isinstance(shape, MeshShape):
-        m = SceneMesh(name, shape.uv, shape.faces, shape.positions, shape.normals, bsdf)
+        m = SceneMesh(name, shape.uv, shape.faces, shape.positions, shape.normals, bsdf, interior)
         return m.mesh, m
+    if interior is not None:
+        raise TypeError(f"part {name!r}: only a mesh may hold a medium")
     if isinstance(shape, SphereShape):
         return {"type": "sphere", "to_world": sphere_transform(shape), "bsdf": bsdf}, SceneSphere(name, sphere_transform)
     if isinstance(shape, CardShape):

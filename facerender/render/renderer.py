@@ -71,7 +71,8 @@ class FaceRenderer:
         #: The face rendered (``face`` itself, or its tessellation for this screen).
         self.face = face
         #: The materials (the film skin's maps and wrinkles, or the thesis' Phong).
-        self.look = FilmLook(self.spec, self.face, self.variant, map_size_for(settings.width, settings.height))
+        self.look = FilmLook(self.spec, self.face, self.variant, map_size_for(settings.width, settings.height),
+                             sss=settings.sss)
         #: The corneal apices (what a thin lens focuses on), mask units.
         self.eyes = np.array([np.asarray(s.center) + s.radius * np.asarray(s.forward, float)
                               for p, s in ((p, rest[p.name]) for p in self.face.parts) if p.material == "eye"])
@@ -109,16 +110,17 @@ class FaceRenderer:
         movers (:class:`~facerender.render.mesh.SceneMesh`, ``SceneSphere``) of the parts
         that move."""
         entries, moving = {}, []
+        parts = self.look.shaped(shape.parts)
         for part in self.face.parts:
-            s = shape[part.name]
-            entry, mover = part_shape(part.name, s, self.look.bsdf(part, s))
+            s = parts[part.name]
+            entry, mover = part_shape(part.name, s, self.look.bsdf(part, s), self.look.medium(part))
             entries[part.name] = entry
             if mover is not None and part.moves:
                 moving.append(mover)
         st = self.settings
         d = build_scene_dict(self.spec, entries, camera=self.camera, width=st.width, height=st.height, spp=st.spp,
                              rfilter=st.rfilter, max_depth=st.max_depth, lens=self.lens,
-                             matte_sensor="cryptomatte" in st.aovs)
+                             matte_sensor="cryptomatte" in st.aovs, integrator=self.look.integrator)
         return d, moving
 
     def set_camera(self, camera) -> None:
@@ -149,7 +151,7 @@ class FaceRenderer:
     def update(self, shape) -> None:
         """Put a frame's shape (:class:`facerender.face.FaceShape`) into the scene: the
         moving meshes, and the wrinkles its pose makes (film skin)."""
-        self.meshes.update(shape.parts)
+        self.meshes.update(self.look.shaped(shape.parts))
         self.look.update(shape.pose)
 
     @property

@@ -172,6 +172,10 @@ def _check(f: TomlFile) -> None:
         from .film import SKIN_MATERIALS
 
         f.string(skin, "material", sl, choices=SKIN_MATERIALS, default="facephong")
+        from .sss import MEDIA
+
+        f.number(skin, "thickness_mm", sl, 0.1, 50.0, default=0.0)
+        f.string(skin, "medium", sl, choices=tuple(MEDIA), default="skin1")
     env, envl = _table(f, data, "environment")
     if env is not None:
         from .environment import check_environment
@@ -232,7 +236,7 @@ def sensor_dict(camera: Camera, width: int, height: int, spp: int, rfilter: str 
 
 def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: int, height: int, spp: int,
                      rfilter: str = "box", max_depth: int | None = None, lens=None,
-                     matte_sensor: bool = False) -> dict:
+                     matte_sensor: bool = False, integrator=None) -> dict:
     """The ``mi.load_dict`` dict of one look with the face's parts in it.
 
     Parameters
@@ -252,6 +256,9 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
     matte_sensor : bool
         Add ``matte_sensor``: the same camera with a box filter and one sample a pixel
         (the Cryptomatte passes, :mod:`.cryptomatte`).
+    integrator : callable, optional
+        ``integrator(max_depth) -> dict or None``: a look's own integrator (``volpath``
+        for the ``sss`` skin, :meth:`.film.FilmLook.integrator`); None keeps the default.
     """
     import mitsuba as mi
 
@@ -264,7 +271,7 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
         "type": "scene",
         # facepath (JIT variants): every light at the first hit, 2.2x less noise than
         # path at equal spp in the studio look (docs/rendering.md); path in scalar ones.
-        "integrator": integrator_dict(depth),
+        "integrator": (integrator and integrator(depth)) or integrator_dict(depth),
         "sensor": sensor_dict(camera, width, height, spp, rfilter, lens),
     }
     if matte_sensor:

@@ -64,6 +64,9 @@ class RenderSettings:
         Sub-frames within the shutter; the beauty's ``spp`` is split among them.
     fstop : float or None
         Depth of field: the thin lens' f-number (the scene's focal length); None: a pinhole.
+    sss : bool
+        Subsurface scattering: the skin as a closed shell around a scattering medium,
+        rendered with ``volpath`` whatever the scene's skin material (:mod:`.sss`).
     """
 
     width: int = 512
@@ -82,6 +85,7 @@ class RenderSettings:
     shutter: float = 0.0
     motion_samples: int = 8
     fstop: float | None = None
+    sss: bool = False
 
     def __post_init__(self):
         if not (isinstance(self.width, int) and isinstance(self.height, int) and self.width > 0 and self.height > 0):
@@ -105,6 +109,8 @@ class RenderSettings:
         if not (isinstance(self.motion_samples, int) and 1 <= self.motion_samples <= MAX_MOTION_SAMPLES):
             raise InputError(f"motion samples must be an integer in [1, {MAX_MOTION_SAMPLES}], "
                              f"got {self.motion_samples!r}")
+        if not isinstance(self.sss, bool):
+            raise InputError(f"sss must be true or false, got {self.sss!r}")
         if self.fstop is not None and not (isinstance(self.fstop, (int, float)) and 0.5 <= self.fstop <= 128):
             raise InputError(f"--fstop must be an f-number in [0.5, 128], got {self.fstop!r}")
 
