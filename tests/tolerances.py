@@ -75,7 +75,7 @@ SHELL_DEPTH_ATOL = 1e-6
 # --- the sss skin (tests/test_render_sss.py) ----------------------------------------------
 # Lit only from behind (tests/data/scenes/backlit.toml, 48x48, 16 spp), the sss skin's
 # image is at least this many times the film skin's: the rims let the light through
-# (measured x2.4: 0.194 against 0.080; x3.4 at 96x96, 64 spp, where the glow shows on the
+# (measured x2.5: 0.199 against 0.080; x3.4 at 96x96, 64 spp, where the glow shows on the
 # border's outline, the upper rims of the eye openings and the nostrils).
 SSS_BACKLIT_GAIN = 2.0
 

@@ -1,13 +1,27 @@
-"""Subsurface scattering: the skin as a closed rough-dielectric shell around a medium.
+"""Subsurface scattering: the skin as a closed shell around a scattering medium.
 
 Mitsuba 3 has no diffusion BSSRDF; it has volumetric path tracing. The ``sss`` skin is the
-brute-force form of subsurface transport that the diffusion models approximate: the skin
+brute-force form of the subsurface transport that diffusion models approximate: the skin
 part is made a closed shell (:func:`facerender.face.shell.solidify`: the surface, an inward
-copy ``thickness_mm`` deeper, walls along the border and every trimmed opening), its
-boundary a rough dielectric (skin's IOR 1.44, Beckmann alpha :data:`SSS_ALPHA`, under the
-film skin's pore and wrinkle normal maps), its inside a ``homogeneous`` medium with an
-isotropic phase function and measured skin coefficients, rendered with Mitsuba's
-``volpath`` (which tracks the medium a ray is in across the shell).
+copy ``thickness_mm`` deeper, walls along the border and every trimmed opening) filled
+with a ``homogeneous`` medium of measured skin coefficients and an isotropic phase
+function, and rendered with Mitsuba's ``volpathmis`` (volumetric path tracing with
+spectral MIS for the colour-dependent extinction; it tracks the medium a ray is in
+across the shell).
+
+The shell's surfaces (:func:`sss_bsdf`):
+
+- **outer surface and walls**: the boundary. A rough dielectric (``roughdielectric``, the
+  issue's first idea) refracts, and volpath's light samples cannot cross a refracting
+  surface: the medium is then lit only by paths that happen to leave it toward a light
+  (measured on a lit sphere of this medium at 16 spp: 3.7x the relative noise of an
+  index-matched boundary). So the boundary is index-matched (``null``, which light
+  samples cross) with a rough Fresnel coat (``roughplastic`` without diffuse, IOR 1.44,
+  Beckmann alpha :data:`SSS_ALPHA`) blended in at :data:`COAT_WEIGHT` for the highlights,
+  under the film skin's wrinkle and pore normal maps. The boundary does not refract.
+- **inner surface**: the flesh below the dermis, opaque and diffuse, with the film skin's
+  albedo map (its colour zones, seen through the scattering layer). Without it the head
+  behind the mask is hollow and the face a lampshade: lit from behind, all of it glows.
 
 Coefficients: Jensen, Marschner, Levoy and Hanrahan 2001, "A Practical Model for
 Subsurface Light Transport" (SIGGRAPH), Figure 5's measured skin1 and skin2: reduced
@@ -18,17 +32,16 @@ units hairline to chin) turns them into 1/mask unit: ``sigma_t = (sigma_s' + sig
 mask_unit_mm``, albedo ``sigma_s' / (sigma_s' + sigma_a)``.
 
 A scene picks it with ``[skin] material = "sss"`` (``thickness_mm``, default
-:data:`THICKNESS_MM`; ``medium``, ``skin1`` or ``skin2``), or ``--sss`` turns a scene's
-skin into it (:attr:`facerender.render.settings.RenderSettings.sss`). The medium has one
-colour, so the film skin's colour zones are not in it (the lips, lids and other parts
-keep their film materials); the pores and wrinkles are. Only the parts named in
-:data:`SHELLED` are shelled (the mask's skin, and a head that continues it): the nostrils'
-alar rims fold at any thickness (their bulge is 1-2 mm) and keep the film's surface skin.
+:data:`THICKNESS_MM`; ``medium``, ``skin1`` (default) or ``skin2``), or ``--sss`` turns a
+scene's skin into it (:attr:`facerender.render.settings.RenderSettings.sss`). Only the
+parts named in :data:`SHELLED` are shelled (the mask's skin, and a head part that
+continues it); the nostrils' alar rims fold at any thickness (their bulge is 1-2 mm) and
+keep the film's surface skin, and the lips, lids and the other parts their film materials.
 
-The integrator becomes ``volpath`` (``facepath`` knows no media): ``max_depth``
-:data:`SSS_MAX_DEPTH` (a path inside the medium scatters tens of times: red light's
-single-scattering albedo is 0.96), Russian roulette from depth 8. What it costs per
-frame: docs/rendering.md.
+``max_depth`` is :data:`SSS_MAX_DEPTH` whatever the scene's: a path inside the medium
+scatters tens of times (red light's single-scattering albedo is 0.96; on the sphere,
+depth 64 keeps 99.4 % of the red light of depth 256, depth 8 79 %), Russian roulette from
+depth :data:`SSS_RR_DEPTH`. What it costs per frame: docs/rendering.md.
 """
 
 from __future__ import annotations
@@ -57,8 +70,8 @@ INNER_U = 2.0
 #: The shell's default thickness (mm): epidermis and dermis, 1-2 mm on the face; thicker
 #: shells fold inside the ridges the brows' AUs make (tests/test_face_shell.py).
 THICKNESS_MM = 2.0
-#: volpath's path length with the medium (surface and medium vertices alike), and the
-#: depth Russian roulette starts at.
+#: The volumetric path length (surface and medium vertices alike), and the depth Russian
+#: roulette starts at.
 SSS_MAX_DEPTH = 64
 SSS_RR_DEPTH = 8
 #: The parts made shells (the others keep their look's surface material).
@@ -123,8 +136,9 @@ def sss_bsdf(maps=None, wrinkle_map=None) -> dict:
 
 
 def volpath_dict(max_depth: int = SSS_MAX_DEPTH) -> dict:
-    """Mitsuba's ``volpath`` for the shell (``max_depth`` at least :data:`SSS_MAX_DEPTH`)."""
-    return {"type": "volpath", "max_depth": int(max(max_depth, SSS_MAX_DEPTH)), "rr_depth": SSS_RR_DEPTH,
+    """Mitsuba's ``volpathmis`` for the shell (``max_depth`` at least :data:`SSS_MAX_DEPTH`;
+    12 % less noise than ``volpath`` at the same time in the studio, 64x64, 4 spp)."""
+    return {"type": "volpathmis", "max_depth": int(max(max_depth, SSS_MAX_DEPTH)), "rr_depth": SSS_RR_DEPTH,
             "hide_emitters": False}
 
 
