@@ -73,6 +73,17 @@ class TestSSSRender:
         top = r.look.shells.topology["skin"]
         assert r.meshes.meshes[0].vertex_count == 2 * len(skin.positions) + 2 * len(top.rim)
 
+    def test_pose_with_sss(self, tmp_path, mitsuba_variant):
+        from facerender.cli import main
+        from facerender.render.exr import read_exr
+
+        out = tmp_path / "s.exr"
+        assert main(["pose", "12", "--scene", "facs", "--res", "16x16", "--spp", "1", "--density", "3000", "--sss",
+                     "--out", str(out)]) == 0
+        rgba, attrs, _ = read_exr(out)
+        assert attrs["skin"] == "sss" and attrs["shellThickness"] == pytest.approx(2.0 / 94.0, rel=1e-6)
+        assert np.isfinite(rgba).all()
+
     def test_the_scene_may_pick_it(self, face, tmp_path):
         from facerender.render.scene import load_scene
 

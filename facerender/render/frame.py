@@ -119,6 +119,8 @@ def render_frame(renderer, poses) -> FrameImages:
     attrs = {"spp": int(spp * n)}
     if st.shutter > 0:
         attrs.update(shutter=float(st.shutter), motionSamples=int(n))
+    if r.look.shells is not None:
+        attrs.update(skin="sss", shellThickness=float(r.look.shells.thickness))
     if r.lens is not None:
         attrs.update(fstop=float(st.fstop if st.fstop is not None else r.spec.data["camera"]["fstop"]),
                      focusDistance=float(r.lens.focus_distance))
