@@ -177,11 +177,9 @@ class FilmLook:
         self.maps = self.wrinkles = self.shells = None
         self._param = None
         if self.skin == "sss":
-            from .lens import MASK_UNIT_MM
             from .sss import THICKNESS_MM, SkinShells
 
-            mm = float(spec.data.get("camera", {}).get("mask_unit_mm", MASK_UNIT_MM))
-            thickness = float(spec.data.get("skin", {}).get("thickness_mm", THICKNESS_MM)) / mm
+            thickness = float(spec.data.get("skin", {}).get("thickness_mm", THICKNESS_MM)) / self._mask_unit_mm()
             #: The shelled parts' shell topologies (``sss`` only), else None.
             self.shells = SkinShells(face.shape(None), thickness)
         if self.skin in ("film", "sss"):
@@ -216,18 +214,22 @@ class FilmLook:
         """The interior medium dict of a shelled part (``sss``), else None."""
         if self.shells is None or part.name not in self.shells:
             return None
-        from .lens import MASK_UNIT_MM
         from .sss import medium_dict
 
-        name = self.spec.data.get("skin", {}).get("medium", "skin1")
-        return medium_dict(name, float(self.spec.data.get("camera", {}).get("mask_unit_mm", MASK_UNIT_MM)))
+        return medium_dict(self.spec.data.get("skin", {}).get("medium", "skin1"), self._mask_unit_mm())
+
+    def _mask_unit_mm(self) -> float:
+        """The scene's ``[camera] mask_unit_mm`` (mm a mask unit; :data:`.lens.MASK_UNIT_MM`)."""
+        from .lens import MASK_UNIT_MM
+
+        return float(self.spec.data.get("camera", {}).get("mask_unit_mm", MASK_UNIT_MM))
 
     def shaped(self, parts: dict) -> dict:
         """{name: shape} of a frame as this look renders it (the shelled parts' shells)."""
         return parts if self.shells is None else self.shells.parts(parts)
 
     def integrator(self, max_depth: int) -> dict | None:
-        """The integrator this look needs (``volpath`` for ``sss``), or None: the scene's."""
+        """The integrator this look needs (``volpathmis`` for ``sss``), or None: the scene's."""
         if self.skin != "sss":
             return None
         from .sss import volpath_dict
