@@ -21,14 +21,17 @@ DENSITY = 1500
 DEMO = "data/scripts/demo.scr"
 
 
-def read_obj(path) -> dict:
-    """{object name: (N, 3) positions} of an OBJ (one unnamed object: "skin")."""
+def read_obj(path, lines=None) -> dict:
+    """{object name: (N, 3) positions} of an OBJ (one unnamed object: "skin"); the names
+    of the objects made of line elements (strands) are added to ``lines``, a set."""
     objects, name = {}, "skin"
     for line in open(path):
         if line.startswith("o "):
             name = line.split()[1]
         elif line.startswith("v "):
             objects.setdefault(name, []).append([float(x) for x in line.split()[1:4]])
+        elif line.startswith("l ") and lines is not None:
+            lines.add(name)
     return {k: np.array(v) for k, v in objects.items()}
 
 
@@ -94,10 +97,15 @@ class TestExportUsd:
     def test_points_match_the_obj_of_the_same_pose(self, tmp_path, expr):
         assert run("pose", expr, "--out", tmp_path / "p.obj", "--density", DENSITY) == 0
         assert run("export", "--expr", expr, "--out", tmp_path / "p.usda", "--density", DENSITY, "--quiet") == 0
-        obj = read_obj(tmp_path / "p.obj")
+        strands = set()
+        obj = read_obj(tmp_path / "p.obj", strands)
         stage = usd_stage(tmp_path / "p.usda", "exact")
+        assert {"brow_l", "lashes_upper_r"} <= strands
         for name, positions in obj.items():
-            assert np.abs(usd_points(stage, name) - positions).max() < EXPORT_ROUNDTRIP_ATOL
+            points = usd_points(stage, name)
+            if name in strands:  # USD has triangles: a tube round each polyline, a ring a point
+                points = points.reshape(len(positions), -1, 3).mean(axis=1)
+            assert np.abs(points - positions).max() < EXPORT_ROUNDTRIP_ATOL
 
 
 def skin_labels(rig) -> list:

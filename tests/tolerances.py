@@ -114,3 +114,8 @@ ARC_ATOL = 1e-9
 # pair's part: 0.50).
 KEEP_1_4_RAISE = 0.40
 KEEP_PART = 0.50
+# --- strands (tests/test_face_hair.py) ----------------------------------------------
+# A root against the skin's surface at its (u, v), both in float64 (the 1e-6).
+ROOT_ATOL = 1e-6
+# A brow that "moves" with AU1, AU2, AU4 moves at least this far on average (mask units).
+BROW_MOVE_MIN = 0.02

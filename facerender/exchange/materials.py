@@ -16,7 +16,7 @@ import warnings
 
 import numpy as np
 
-from ..render.materials import CAVITY_ALBEDO, SKIN, eye_texture, iris_degrees
+from ..render.materials import BROW_ALBEDO, CAVITY_ALBEDO, LASH_ALBEDO, SKIN, eye_texture, iris_degrees
 from ..render.phong import phong_to_beckmann
 from ..color import to_srgb8
 from .asset import Material
@@ -40,12 +40,15 @@ def phong_roughness(exponent: float) -> float:
 
 
 def material_for(name: str, shape=None) -> Material:
-    """The PBR material for a part's material name (``"skin"``, ``"eye"``, ``"cavity"``).
+    """The PBR material for a part's material name (``"skin"``, ``"lid"``, ``"eye"``,
+    ``"cavity"``, ``"brow"``, ``"lash"``).
 
     ``shape``: the part's shape (an eye's sphere sets the iris' angular size).
     """
-    if name == "skin":
+    if name in ("skin", "lid"):  # the lids are skin
         return Material(name, tuple(SKIN["kd"]), phong_roughness(SKIN["exponent"]))
+    if name in ("brow", "lash"):
+        return Material(name, BROW_ALBEDO if name == "brow" else LASH_ALBEDO, 0.5)
     if name == "eye":
         rows, cols = EYE_TEXTURE_SIZE
         radius = getattr(shape, "radius", None)

@@ -29,6 +29,7 @@ from ..muscles.model import key_text
 from .geometry import bounds_of, check_part
 from .parts import Frame, Part, SkinPart, cavity_parts
 from .parts.eyes import EyePart
+from .parts.hair import BrowPart, LashPart
 from .parts.lids import LidPart
 
 __all__ = ["Face", "FaceShape", "default_parts"]
@@ -72,12 +73,16 @@ class FaceShape:
 def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
     eye the mask seats (turned by the rig's gaze AUs), the lids in each eye's opening
-    (moved by its lid AUs), and a dark cup behind every other opening."""
+    (moved by its lid AUs) with their lashes, the brows (on a mask of the thesis' 12 x 16
+    grid, whose rows and columns say where a brow is), and a dark cup behind every other
+    opening."""
     skin = SkinPart(rig.mask, density)
     holes = {h.name for h in rig.mask.holes}
     eyes = [EyePart.for_rig(g, rig) for g in rig.mask.eyes]
     lids = [LidPart.for_rig(rig.mask, g, rig) for g in rig.mask.eyes if g.name in holes]
-    return [skin, *eyes, *lids, *cavity_parts(rig.mask)]
+    lashes = [LashPart(lid, which) for lid in lids for which in ("upper", "lower")]
+    brows = [BrowPart(rig.mask, side) for side in (0, 1)] if rig.mask.shape == (12, 16) else []
+    return [skin, *eyes, *lids, *lashes, *brows, *cavity_parts(rig.mask)]
 
 
 class Face:

@@ -1,7 +1,7 @@
-"""What a part of the face is, in one frame: a triangle mesh, a sphere or a card.
+"""What a part of the face is, in one frame: a triangle mesh, a sphere, a card or strands.
 
-The renderer turns each kind into its own Mitsuba shape (a sphere stays an exact sphere);
-exporters that only know triangles call :meth:`to_mesh`. Shapes are values: a part makes
+The renderer turns each kind into its own Mitsuba shape (a sphere stays an exact sphere,
+strands are curves); exporters that only know triangles call :meth:`to_mesh`. Shapes are values: a part makes
 a new one every frame it moves.
 
 Notes
@@ -25,12 +25,12 @@ import numpy as np
 
 from ..limits import MAX_GEOMETRY, check_finite
 
-__all__ = ["MeshShape", "SphereShape", "CardShape", "bounds_of", "check_part", "point_triangle_distance"]
+__all__ = ["MeshShape", "SphereShape", "CardShape", "StrandShape", "bounds_of", "check_part", "point_triangle_distance"]
 
 #: The geometry a shape may carry, and whether it is bounded by MAX_GEOMETRY (positions,
 #: sizes) or only finite (directions). A new kind's fields go here.
 GEOMETRY_FIELDS = {"positions": True, "center": True, "radius": True, "half_size": True, "points": True,
-                   "normals": False, "forward": False, "up": False}
+                   "radii": True, "normals": False, "forward": False, "up": False}
 
 
 @dataclass(frozen=True, eq=False)
@@ -140,6 +140,72 @@ class CardShape:
         normals = np.repeat(R[:, 2][None], 4, axis=0)
         uv = np.array([[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]])
         return MeshShape(positions, normals, uv, np.array([[0, 1, 2], [0, 2, 3]], np.int32))
+
+
+@dataclass(frozen=True, eq=False)
+class StrandShape:
+    """Hair strands (brows, lashes): polylines of K points each, with a radius at every
+    point, root first. The renderer draws them as Mitsuba curves; OBJ export writes them as
+    line elements (:meth:`polylines`); exporters that only know triangles get thin tubes
+    (:meth:`to_mesh`).
+
+    Attributes
+    ----------
+    points : (S, K, 3) float64
+        S strands of K points, mask units; ``points[:, 0]`` are the roots.
+    radii : (S, K) float64
+        The strand's radius at each point, mask units.
+    """
+
+    points: np.ndarray
+    radii: np.ndarray
+
+    def polylines(self) -> list:
+        """The strands as a list of (K, 3) arrays, root first."""
+        return list(np.asarray(self.points, np.float64))
+
+    def bounds(self) -> np.ndarray:
+        p = np.asarray(self.points, np.float64).reshape(-1, 3)
+        r = float(np.max(self.radii)) if np.size(self.radii) else 0.0
+        return np.stack([p.min(axis=0) - r, p.max(axis=0) + r])
+
+    def to_mesh(self, sides: int = 3) -> MeshShape:
+        """Each strand as a tube of ``sides`` faces, its radius the strand's, open at the
+        ends. uv: u round the tube, v from the root (0) to the tip (1)."""
+        P = np.asarray(self.points, np.float64)
+        S, K, _ = P.shape
+        t = np.gradient(P, axis=1)
+        t /= np.maximum(np.linalg.norm(t, axis=-1, keepdims=True), 1e-12)
+        # a frame carried along each strand without twisting (the double reflection
+        # method: Wang, Juttler, Zheng & Liu 2008, "Computation of rotation minimizing
+        # frames"), started from any vector across the root's tangent
+        ref = np.where(np.abs(t[:, 0, 2:3]) < 0.9, [0.0, 0.0, 1.0], [1.0, 0.0, 0.0])
+        a = np.empty_like(P)
+        a[:, 0] = np.cross(t[:, 0], ref)
+        a[:, 0] /= np.linalg.norm(a[:, 0], axis=-1, keepdims=True)
+        for k in range(K - 1):
+            v1 = P[:, k + 1] - P[:, k]
+            c1 = np.maximum((v1 * v1).sum(-1, keepdims=True), 1e-30)
+            aL = a[:, k] - 2 / c1 * (v1 * a[:, k]).sum(-1, keepdims=True) * v1
+            tL = t[:, k] - 2 / c1 * (v1 * t[:, k]).sum(-1, keepdims=True) * v1
+            v2 = t[:, k + 1] - tL
+            c2 = np.maximum((v2 * v2).sum(-1, keepdims=True), 1e-30)
+            a[:, k + 1] = aL - 2 / c2 * (v2 * aL).sum(-1, keepdims=True) * v2
+        a /= np.maximum(np.linalg.norm(a, axis=-1, keepdims=True), 1e-12)
+        b = np.cross(t, a)
+        ang = 2 * np.pi * np.arange(sides) / sides
+        normals = np.cos(ang)[None, None, :, None] * a[:, :, None] + np.sin(ang)[None, None, :, None] * b[:, :, None]
+        positions = P[:, :, None] + np.asarray(self.radii, np.float64)[:, :, None, None] * normals
+        k, j = np.meshgrid(np.arange(K - 1), np.arange(sides), indexing="ij")
+        base = (k * sides + j).ravel()
+        nxt = (k * sides + (j + 1) % sides).ravel()
+        quads = np.stack([base, nxt, nxt + sides, base + sides], axis=1)  # counter-clockwise from outside
+        offsets = (np.arange(S) * K * sides)[:, None, None]
+        quads = (quads[None] + offsets).reshape(-1, 4)
+        faces = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]).astype(np.int32)
+        uv = np.stack(np.broadcast_arrays(np.arange(sides)[None, None, :] / sides,
+                                          np.linspace(0.0, 1.0, K)[None, :, None] + np.zeros((S, 1, 1))), -1)
+        return MeshShape(positions.reshape(-1, 3), normals.reshape(-1, 3), uv.reshape(-1, 2), faces)
 
 
 def bounds_of(shapes) -> np.ndarray:

@@ -1,5 +1,5 @@
-"""Materials: a part's material name -> its BSDF (the skin on the Phong BSDF, the eyes,
-the cavities).
+"""Materials: a part's material name -> its BSDF (the skin and lids on the Phong BSDF, the
+eyes, the cavities, hair for the brows and lashes).
 
 Every function returns a ``mi.load_dict`` BSDF dict for the current variant. The skin is
 wrapped in ``twosided`` so a mask tessellated with either winding shades the same.
@@ -19,8 +19,8 @@ import numpy as np
 
 from .phong import bsdf_dict
 
-__all__ = ["SKIN", "MATERIALS", "part_bsdf", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "PUPIL_DEG",
-           "IRIS_DEG", "CAVITY_ALBEDO"]
+__all__ = ["SKIN", "MATERIALS", "part_bsdf", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "hair_bsdf",
+           "PUPIL_DEG", "IRIS_DEG", "CAVITY_ALBEDO", "BROW_PIGMENT", "LASH_PIGMENT", "BROW_ALBEDO", "LASH_ALBEDO"]
 
 #: The skin preset: a light, slightly ruddy diffuse base and a broad, weak sheen
 #: (kd + ks <= 1 per channel).
@@ -103,8 +103,31 @@ def _cavity(spec, shape, variant):
     return {"type": "twosided", "bsdf": diffuse_bsdf(CAVITY_ALBEDO)}
 
 
+#: Hair (Mitsuba's ``hair`` BSDF, Chiang et al. 2016): pigment concentrations. Brows a
+#: dark brown, lashes near black (eumelanin; the red pheomelanin low).
+BROW_PIGMENT = {"eumelanin": 2.5, "pheomelanin": 0.3}
+LASH_PIGMENT = {"eumelanin": 6.0, "pheomelanin": 0.2}
+#: Their colours as a plain albedo (linear RGB), for looks and exporters without a hair
+#: model: about what these pigments look like in a hair's diffuse bounce.
+BROW_ALBEDO = (0.06, 0.04, 0.03)
+LASH_ALBEDO = (0.015, 0.012, 0.01)
+
+
+def hair_bsdf(pigment: dict) -> dict:
+    """Mitsuba's hair BSDF with these pigments (``eumelanin``, ``pheomelanin``)."""
+    return {"type": "hair", **{k: float(v) for k, v in pigment.items()}}
+
+
+def _brow(spec, shape, variant):
+    return hair_bsdf(BROW_PIGMENT)
+
+
+def _lash(spec, shape, variant):
+    return hair_bsdf(LASH_PIGMENT)
+
+
 #: material name -> builder(scene spec, the part's shape, variant) -> BSDF dict.
-MATERIALS = {"skin": _skin, "lid": _skin, "eye": _eye, "cavity": _cavity}
+MATERIALS = {"skin": _skin, "lid": _skin, "eye": _eye, "cavity": _cavity, "brow": _brow, "lash": _lash}
 
 
 def part_bsdf(material: str, spec, shape, variant: str) -> dict:

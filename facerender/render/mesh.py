@@ -1,9 +1,10 @@
 """The moving parts: built once as Mitsuba shapes, updated in place per frame.
 
 Per frame only what moves changes: a mesh's positions and normals (its topology and uv
-are fixed per part), a sphere's transform (a globe turning with the gaze). The update
-goes through ``mi.traverse(scene)``: every moving part sets its parameters
-(``<name>.vertex_positions`` and ``.vertex_normals``; ``<name>.to_world``), then one
+are fixed per part), a sphere's transform (a globe turning with the gaze), curves'
+control points (brows and lashes). The update goes through ``mi.traverse(scene)``: every
+moving part sets its parameters (``<name>.vertex_positions`` and ``.vertex_normals``;
+``<name>.to_world``; ``<name>.control_points``), then one
 ``params.update()`` rebuilds the acceleration structure. The scene is never reloaded
 per frame (reloading leaks, and costs far more; see ``bench/bench_render.py``).
 """
@@ -12,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["SceneMesh", "SceneSphere", "MeshUpdater", "mesh_bounds"]
+__all__ = ["SceneMesh", "SceneSphere", "SceneCurves", "MeshUpdater", "mesh_bounds"]
 
 
 def mesh_bounds(positions: np.ndarray) -> np.ndarray:
@@ -96,6 +97,54 @@ class SceneSphere:
 
     def set(self, params, shape) -> None:
         params[f"{self.name}.to_world"] = self.transform(shape)
+
+
+class SceneCurves:
+    """Strands (a :class:`~facerender.face.geometry.StrandShape`) as one Mitsuba
+    ``linearcurve`` shape: straight segments between the strands' points, round, the radius
+    varying along them. Linear, not ``bsplinecurve``: a linear curve passes through its
+    points, so a strand's root is its skin point (a uniform B-spline's does not pass
+    through its first control point) and the exported polylines are the curves drawn.
+
+    Mitsuba reads curves only from a file: the first frame's strands are written to a
+    temporary file, loaded and the file deleted; per frame ``<name>.control_points``
+    (x, y, z, radius per point) is set in place.
+
+    Parameters
+    ----------
+    name : str
+    shape : StrandShape
+    bsdf : dict
+        Its BSDF (the ``hair`` plugin for brows and lashes).
+    """
+
+    def __init__(self, name: str, shape, bsdf: dict):
+        import os
+        import tempfile
+
+        import mitsuba as mi
+
+        self.name = name
+        points = np.asarray(shape.points, np.float64)
+        self.count = points.shape[0] * points.shape[1]
+        with tempfile.TemporaryDirectory(prefix="facerender-curves-") as d:
+            path = os.path.join(d, f"{name}.txt")
+            with open(path, "w", encoding="ascii") as f:
+                for strand, radii in zip(points, np.asarray(shape.radii, np.float64)):
+                    np.savetxt(f, np.column_stack([strand, radii]), fmt="%.9g")
+                    f.write("\n")
+            self.shape = mi.load_dict({"type": "linearcurve", "id": name, "filename": path, "bsdf": bsdf})
+        self.float_type = type(mi.traverse(self.shape)["control_points"])
+
+    def keys(self) -> list:
+        return [f"{self.name}.control_points"]
+
+    def set(self, params, shape) -> None:
+        pr = np.concatenate([np.asarray(shape.points, np.float32), np.asarray(shape.radii, np.float32)[..., None]],
+                            axis=-1)
+        if pr.shape[0] * pr.shape[1] != self.count:
+            raise ValueError(f"{self.name}: expected {self.count} strand points, got {pr.shape[0] * pr.shape[1]}")
+        params[f"{self.name}.control_points"] = self.float_type(np.ascontiguousarray(pr).ravel())
 
 
 class MeshUpdater:

@@ -5,15 +5,17 @@
 - :class:`~facerender.face.geometry.SphereShape` -> Mitsuba's exact ``sphere``, its pole
   (local +z) turned to ``forward`` (:class:`~facerender.render.mesh.SceneSphere`: its
   transform set per frame when the part moves, a globe turning with the gaze);
-- :class:`~facerender.face.geometry.CardShape` -> a ``rectangle`` facing ``forward``.
+- :class:`~facerender.face.geometry.CardShape` -> a ``rectangle`` facing ``forward``;
+- :class:`~facerender.face.geometry.StrandShape` -> a ``linearcurve``
+  (:class:`~facerender.render.mesh.SceneCurves`: its control points set per frame).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..face.geometry import CardShape, MeshShape, SphereShape
-from .mesh import SceneMesh, SceneSphere
+from ..face.geometry import CardShape, MeshShape, SphereShape, StrandShape
+from .mesh import SceneCurves, SceneMesh, SceneSphere
 from .scene import look_at
 
 __all__ = ["part_shape", "sphere_transform"]
@@ -39,6 +41,9 @@ def part_shape(name: str, shape, bsdf: dict):
         return m.mesh, m
     if isinstance(shape, SphereShape):
         return {"type": "sphere", "to_world": sphere_transform(shape), "bsdf": bsdf}, SceneSphere(name, sphere_transform)
+    if isinstance(shape, StrandShape):
+        c = SceneCurves(name, shape, bsdf)
+        return c.shape, c
     if isinstance(shape, CardShape):
         c = np.asarray(shape.center, float)
         frame = look_at(c, c + np.asarray(shape.forward, float), shape.up)

@@ -332,6 +332,46 @@ class LidPart(Part):
             tri = tri[:, ::-1]
         return np.ascontiguousarray(tri, np.int32)
 
+    def margin_frame(self, frame: Frame, s: np.ndarray, upper: bool):
+        """Points on one margin's front edge at parameters ``s`` (M,) in [0, 1] (medial to
+        lateral corner), this frame, and the lid's frame there: what lashes grow from.
+
+        Reads the lid's shape of ``frame`` (this part must have been shaped in it).
+
+        Returns
+        -------
+        root, along, out, inward : (M, 3) float64 each
+            The point; the unit tangent along the margin (toward the lateral corner); the
+            unit normal out of the lid's front (at the front edge); the unit direction in
+            the front's plane from its edge toward the margin's tip, into the aperture
+            (down for the upper lid).
+        """
+        f = self._setup_for(frame.shapes["skin"])
+        shape = frame.shapes[self.name]
+        K = len(f["loop"])
+        P = np.asarray(shape.positions, np.float64).reshape(-1, K, 3)
+        N = np.asarray(shape.normals, np.float64).reshape(-1, K, 3)
+        end = f["end"]
+        cols = np.arange(end + 1) if upper else np.r_[end:K, 0]
+        order = np.argsort(f["s"][cols], kind="stable")
+        cols, sc = cols[order], f["s"][cols][order]
+        front, root_row, tip = FRONT_ROWS, FRONT_ROWS + 1, FRONT_ROWS + EDGE_ROWS // 2
+
+        def at(rows_xyz, q):
+            return np.stack([np.interp(q, sc, rows_xyz[cols, i]) for i in range(3)], axis=1)
+
+        s = np.asarray(s, np.float64)
+        root = at(P[root_row], s)
+        eps = 1e-3
+        along = at(P[front], np.minimum(s + eps, 1.0)) - at(P[front], np.maximum(s - eps, 0.0))
+        def unit(v):
+            return v / np.maximum(np.linalg.norm(v, axis=1, keepdims=True), 1e-12)
+
+        out = unit(at(N[front - 1], s))  # the front's normal, just before the edge rounds
+        inward = at(P[tip], s) - at(P[front], s)
+        inward -= (inward * out).sum(axis=1, keepdims=True) * out
+        return root, unit(along), out, unit(inward)
+
     def for_mask(self, mask) -> "LidPart":
         globe = next(g for g in mask.eyes if g.name == self.globe.name)
         return LidPart(mask, globe, self.drive)
