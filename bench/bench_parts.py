@@ -20,7 +20,7 @@ EXPRESSIONS = ("neutral", "1+2+5", "43", "61+63", "4+42", "L46")
 
 
 def _clearance(face, rig, levels) -> tuple[float, str, int]:
-    """The least distance from any lid triangle to its globe, over the sweep."""
+    """The least distance from any lid (caruncle, tear line) triangle to its globe, over the sweep."""
     from facerender.face.geometry import point_triangle_distance
     from facerender.face.parts.eyerig import GAZE_ACTIONS, LID_ACTIONS
 
@@ -32,10 +32,11 @@ def _clearance(face, rig, levels) -> tuple[float, str, int]:
     for expr in poses:
         shape = face.shape(expr)
         for g in rig.mask.eyes:
-            m = shape[f"lid_{g.name[-1]}"]
-            c = float(point_triangle_distance(g.center, m.positions, m.faces).min()) - g.radius
-            if c < worst:
-                worst, where = c, expr
+            for part in ("lid", "caruncle", "tearline"):
+                m = shape[f"{part}_{g.name[-1]}"]
+                c = float(point_triangle_distance(g.center, m.positions, m.faces).min()) - g.radius
+                if c < worst:
+                    worst, where = c, f"{expr} ({part})"
     return worst, where, len(poses)
 
 
@@ -67,7 +68,7 @@ def main(repeat: int = 100):
           "[target <= 10 ms]")
     t = time.perf_counter()
     worst, where, n = _clearance(face, rig, "ABCDE")
-    print(f"lids' least clearance from the globes over {n} poses (lid and gaze AUs alone and in pairs at A-E): "
+    print(f"lids' (caruncles', tear lines') least clearance from the globes over {n} poses (lid and gaze AUs alone and in pairs at A-E): "
           f"{worst:.5f} mask units at {where} ({time.perf_counter() - t:.0f} s)")
 
 

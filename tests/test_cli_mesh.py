@@ -11,24 +11,29 @@ from facerender.paths import default_mask
 
 
 def _read_obj(path):
-    counts = {"v": 0, "vt": 0, "vn": 0, "f": 0}
-    faces = []
+    """Counts of each element, the faces' vertex indices, and how many vertices the
+    line elements (strands: brows, lashes) use."""
+    counts = {"v": 0, "vt": 0, "vn": 0, "f": 0, "l": 0}
+    faces, strand_vertices = [], 0
     for line in path.read_text().splitlines():
         tag = line.split(" ", 1)[0]
         if tag in counts:
             counts[tag] += 1
         if tag == "f":
             faces.append([int(c.split("/")[0]) for c in line.split()[1:]])
-    return counts, np.array(faces)
+        if tag == "l":
+            strand_vertices += len(line.split()) - 1
+    return counts, np.array(faces), strand_vertices
 
 
 def test_pose_neutral_obj_default_density(tmp_path, capsys):
     out = tmp_path / "neutral.obj"
     assert main(["pose", "neutral", "--out", str(out)]) == 0
-    counts, faces = _read_obj(out)
-    assert counts["v"] == counts["vt"] == counts["vn"] >= 40_000
-    assert counts["f"] > 80_000
-    assert faces.min() == 1 and faces.max() == counts["v"]
+    counts, faces, strands = _read_obj(out)
+    # triangle parts carry uv and normals; the strands (brows, lashes) are bare polylines
+    assert counts["v"] - strands == counts["vt"] == counts["vn"] >= 40_000
+    assert counts["f"] > 80_000 and counts["l"] > 0
+    assert faces.min() == 1 and faces.max() <= counts["v"]
 
 
 def test_pose_obj_has_one_object_a_part(tmp_path):
@@ -47,15 +52,16 @@ def test_pose_obj_has_one_object_a_part(tmp_path):
             current = objects.setdefault(rest, {"v": [], "f": [], "usemtl": None})
         elif tag == "usemtl":
             current["usemtl"] = rest
-        elif tag in ("v", "f"):
-            current[tag].append(rest)
+        elif tag in ("v", "f", "l"):
+            current.setdefault(tag, []).append(rest)
     assert list(objects) == [p.name for p in face.parts]
     assert {n: o["usemtl"] for n, o in objects.items()} == {p.name: p.material for p in face.parts}
     skin = np.array([[float(x) for x in v.split()] for v in objects["skin"]["v"]])
     np.testing.assert_allclose(skin, shape["skin"].positions, atol=1e-6)
     first = 1
-    for name, o in objects.items():  # each object's faces use its own vertices (1-based, running on)
-        idx = np.array([[int(c.split("/")[0]) for c in f.split()] for f in o["f"]])
+    for name, o in objects.items():  # each object's faces (or lines) use its own vertices (1-based, running on)
+        elements = o["f"] or o.get("l", [])
+        idx = np.concatenate([[int(c.split("/")[0]) for c in f.split()] for f in elements])
         assert idx.min() == first and idx.max() == first + len(o["v"]) - 1, name
         first += len(o["v"])
 

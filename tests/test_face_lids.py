@@ -138,18 +138,24 @@ def lid_aus(rig):
     return [n for n in rig.au_names() if n in LID_ACTIONS or n in GAZE_ACTIONS]
 
 
+#: The parts around each globe that must keep out of it: the lids, the caruncle, the tear line.
+AROUND = ("lid", "caruncle", "tearline")
+
+
 def clearance(shape, rig) -> float:
-    """The least distance from either lid's triangles to its globe's surface."""
+    """The least distance from the triangles of the lids (caruncle, tear line) to their globe's surface."""
     out = np.inf
     for name, (c, r) in globes(rig).items():
-        m = shape[f"lid_{name[-1]}"]
-        out = min(out, float(point_triangle_distance(c, m.positions, m.faces).min()) - r)
+        for part in AROUND:
+            m = shape[f"{part}_{name[-1]}"]
+            out = min(out, float(point_triangle_distance(c, m.positions, m.faces).min()) - r)
     return out
 
 
 def test_lids_never_reach_into_the_globes(face, rig):
     """Every lid and gaze AU alone and in pairs at A-E (the sides together): the lids'
-    triangles keep out of the globes (their vertices by CLEARANCE)."""
+    triangles (and the caruncle's and tear line's) keep out of the globes, their vertices
+    by CLEARANCE."""
     names = lid_aus(rig)
     assert {"AU5", "AU41", "AU42", "AU43", "AU45", "AU46", "AU61", "AU62", "AU63", "AU64"} <= set(names)
     levels = list(INTENSITY.values())
@@ -165,8 +171,9 @@ def test_lids_never_reach_into_the_globes(face, rig):
         if c < worst:
             worst, where = c, terms
         for g, (centre, radius) in globes(rig).items():
-            p = np.asarray(shape[f"lid_{g[-1]}"].positions, np.float64)
-            assert np.linalg.norm(p - centre, axis=1).min() >= (radius + CLEARANCE) * (1 - 1e-6), terms
+            for part in AROUND:
+                p = np.asarray(shape[f"{part}_{g[-1]}"].positions, np.float64)
+                assert np.linalg.norm(p - centre, axis=1).min() >= (radius + CLEARANCE) * (1 - 1e-6), (part, terms)
     print(f"least lid clearance over {len(poses)} poses: {worst:.5f} mask units at {'+'.join(where)}")
     assert worst > 0
 

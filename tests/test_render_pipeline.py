@@ -176,7 +176,10 @@ class TestSequence:
         assert res.rendered == [0, 1]
         text = (tmp_path / "frame_0001.obj").read_text()
         assert [line[2:] for line in text.splitlines() if line.startswith("o ")] == [p.name for p in face.parts]
-        assert text.count("\nf ") == sum(len(face.shape(None)[p.name].to_mesh().faces) for p in face.parts)
+        rest = face.shape(None)
+        strands = [p.name for p in face.parts if hasattr(rest[p.name], "polylines")]  # brows, lashes: lines
+        assert text.count("\nf ") == sum(len(rest[p.name].to_mesh().faces) for p in face.parts if p.name not in strands)
+        assert text.count("\nl ") == sum(len(rest[n].polylines()) for n in strands) > 0
 
 
 class TestOptions:

@@ -16,7 +16,7 @@ import warnings
 
 import numpy as np
 
-from ..render.materials import BROW_ALBEDO, CAVITY_ALBEDO, LASH_ALBEDO, SKIN, eye_texture, iris_degrees
+from ..render.materials import BROW_ALBEDO, CARUNCLE_ALBEDO, CAVITY_ALBEDO, LASH_ALBEDO, SKIN, eye_texture, iris_degrees
 from ..render.phong import phong_to_beckmann
 from ..color import to_srgb8
 from .asset import Material
@@ -45,7 +45,7 @@ def material_for(name: str, shape=None) -> Material:
 
     ``shape``: the part's shape (an eye's sphere sets the iris' angular size).
     """
-    if name in ("skin", "lid"):  # the lids are skin
+    if name in ("skin", "lid", "tear"):  # the lids are skin, the tear line wet skin
         return Material(name, tuple(SKIN["kd"]), phong_roughness(SKIN["exponent"]))
     if name in ("brow", "lash"):
         return Material(name, BROW_ALBEDO if name == "brow" else LASH_ALBEDO, 0.5)
@@ -58,5 +58,7 @@ def material_for(name: str, shape=None) -> Material:
         return Material(name, (1.0, 1.0, 1.0), _EYE_ROUGHNESS, base_color_texture=image)
     if name == "cavity":
         return Material(name, CAVITY_ALBEDO, 1.0)
+    if name == "caruncle":
+        return Material(name, CARUNCLE_ALBEDO, 0.2)
     warnings.warn(f"no PBR look for material {name!r}: exported grey", stacklevel=2)
     return Material(name, _GREY, 0.6)

@@ -7,8 +7,10 @@ or places the eyes on its own.
 
 >>> from facerender.files.rig import load_rig
 >>> face = Face(load_rig(), density=2000)
->>> [p.name for p in face.parts]
-['skin', 'eye_l', 'eye_r', 'lid_l', 'lid_r', 'cavity_nostril_l', 'cavity_nostril_r', 'cavity_mouth']
+>>> [p.name for p in face.parts]  # doctest: +NORMALIZE_WHITESPACE
+['skin', 'eye_l', 'eye_r', 'lid_l', 'lid_r', 'caruncle_l', 'caruncle_r', 'tearline_l', 'tearline_r',
+ 'lashes_upper_l', 'lashes_lower_l', 'lashes_upper_r', 'lashes_lower_r', 'brow_l', 'brow_r',
+ 'cavity_nostril_l', 'cavity_nostril_r', 'cavity_mouth']
 >>> shape = face.shape("12")
 >>> shape["skin"].positions.shape[1], shape["eye_l"].radius > 0
 (3, True)
@@ -30,7 +32,7 @@ from .geometry import bounds_of, check_part
 from .parts import Frame, Part, SkinPart, cavity_parts
 from .parts.eyes import EyePart
 from .parts.hair import BrowPart, LashPart
-from .parts.lids import LidPart
+from .parts.lids import CarunclePart, LidPart, TearPart
 
 __all__ = ["Face", "FaceShape", "default_parts"]
 
@@ -73,7 +75,7 @@ class FaceShape:
 def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
     eye the mask seats (turned by the rig's gaze AUs), the lids in each eye's opening
-    (moved by its lid AUs) with their lashes, the brows (on a mask of the thesis' 12 x 16
+    (moved by its lid AUs) with the caruncle in its inner corner, the tear line and the lashes, the brows (on a mask of the thesis' 12 x 16
     grid, whose rows and columns say where a brow is), and a dark cup behind every other
     opening."""
     skin = SkinPart(rig.mask, density)
@@ -81,8 +83,9 @@ def default_parts(rig, density: int | None = None) -> list[Part]:
     eyes = [EyePart.for_rig(g, rig) for g in rig.mask.eyes]
     lids = [LidPart.for_rig(rig.mask, g, rig) for g in rig.mask.eyes if g.name in holes]
     lashes = [LashPart(lid, which) for lid in lids for which in ("upper", "lower")]
+    corners = [*(CarunclePart(lid) for lid in lids), *(TearPart(lid) for lid in lids)]
     brows = [BrowPart(rig.mask, side) for side in (0, 1)] if rig.mask.shape == (12, 16) else []
-    return [skin, *eyes, *lids, *lashes, *brows, *cavity_parts(rig.mask)]
+    return [skin, *eyes, *lids, *corners, *lashes, *brows, *cavity_parts(rig.mask)]
 
 
 class Face:

@@ -20,7 +20,7 @@ import numpy as np
 from .phong import bsdf_dict
 
 __all__ = ["SKIN", "MATERIALS", "part_bsdf", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "hair_bsdf",
-           "PUPIL_DEG", "IRIS_DEG", "CAVITY_ALBEDO", "BROW_PIGMENT", "LASH_PIGMENT", "BROW_ALBEDO", "LASH_ALBEDO"]
+           "PUPIL_DEG", "IRIS_DEG", "CAVITY_ALBEDO", "CARUNCLE_ALBEDO", "BROW_PIGMENT", "LASH_PIGMENT", "BROW_ALBEDO", "LASH_ALBEDO"]
 
 #: The skin preset: a light, slightly ruddy diffuse base and a broad, weak sheen
 #: (kd + ks <= 1 per channel).
@@ -118,6 +118,20 @@ def hair_bsdf(pigment: dict) -> dict:
     return {"type": "hair", **{k: float(v) for k, v in pigment.items()}}
 
 
+#: The caruncle: pink, wet (a smooth coat of the tear film's index of refraction).
+CARUNCLE_ALBEDO = (0.62, 0.30, 0.28)
+
+
+def _caruncle(spec, shape, variant):
+    return {"type": "plastic", "int_ior": 1.336, "diffuse_reflectance": {"type": "rgb", "value": list(CARUNCLE_ALBEDO)}}
+
+
+def _tear(spec, shape, variant):
+    """The tear line: clear and wet (a smooth dielectric coat over the lid's colour)."""
+    kd = spec.data.get("skin", {}).get("kd", SKIN["kd"])
+    return {"type": "plastic", "int_ior": 1.336, "diffuse_reflectance": {"type": "rgb", "value": [float(c) for c in kd]}}
+
+
 def _brow(spec, shape, variant):
     return hair_bsdf(BROW_PIGMENT)
 
@@ -127,7 +141,8 @@ def _lash(spec, shape, variant):
 
 
 #: material name -> builder(scene spec, the part's shape, variant) -> BSDF dict.
-MATERIALS = {"skin": _skin, "lid": _skin, "eye": _eye, "cavity": _cavity, "brow": _brow, "lash": _lash}
+MATERIALS = {"skin": _skin, "lid": _skin, "eye": _eye, "cavity": _cavity, "caruncle": _caruncle, "tear": _tear,
+             "brow": _brow, "lash": _lash}
 
 
 def part_bsdf(material: str, spec, shape, variant: str) -> dict:

@@ -34,7 +34,7 @@ from .base import Frame, Part
 from .eyerig import EyeDrive, LidState, eye_side
 from .rim import hole_loop
 
-__all__ = ["LidPart", "clear_of_globe", "to_globe", "from_globe", "THICKNESS", "CLEARANCE"]
+__all__ = ["LidPart", "CarunclePart", "TearPart", "clear_of_globe", "to_globe", "from_globe", "THICKNESS", "CLEARANCE"]
 
 #: The lid margin's thickness (anterior to posterior edge), mask units (about 1.3 mm at
 #: the mask's 92 mm a unit).
@@ -47,6 +47,13 @@ CLEARANCE = 0.003
 FRONT_ROWS, EDGE_ROWS, BACK_ROWS = 12, 4, 3
 #: How far the lid's back runs from the margin under the lid, degrees.
 BACK_DEGREES = 14.0
+#: The caruncle: half its width and height (degrees on the globe; its centre that far
+#: lateral of the inner corner) and its rise off the globe (mask units).
+CARUNCLE_SIZE = (4.5, 3.0)
+CARUNCLE_HEIGHT = 0.005
+#: The tear line: the wet meniscus where the lower lid's margin meets the globe, running
+#: this far up the globe from the margin's back edge (degrees), bulging this much (mask units).
+TEAR_REACH, TEAR_BULGE = 1.5, 0.0015
 #: How much of the skin rim's movement at the corners the canthi follow.
 CANTHUS_FOLLOW = 0.5
 #: The front's end tangents, as a fraction of its span (cubic Hermite, :meth:`LidPart._front`).
@@ -332,11 +339,13 @@ class LidPart(Part):
             tri = tri[:, ::-1]
         return np.ascontiguousarray(tri, np.int32)
 
-    def margin_frame(self, frame: Frame, s: np.ndarray, upper: bool):
+    def margin_frame(self, frame: Frame, s: np.ndarray, upper: bool, row: int | None = None):
         """Points on one margin's front edge at parameters ``s`` (M,) in [0, 1] (medial to
         lateral corner), this frame, and the lid's frame there: what lashes grow from.
 
         Reads the lid's shape of ``frame`` (this part must have been shaped in it).
+        ``row`` picks another row of the profile for ``root`` (default: just round the
+        front edge; ``FRONT_ROWS + EDGE_ROWS`` is the back edge, against the globe).
 
         Returns
         -------
@@ -355,7 +364,8 @@ class LidPart(Part):
         cols = np.arange(end + 1) if upper else np.r_[end:K, 0]
         order = np.argsort(f["s"][cols], kind="stable")
         cols, sc = cols[order], f["s"][cols][order]
-        front, root_row, tip = FRONT_ROWS, FRONT_ROWS + 1, FRONT_ROWS + EDGE_ROWS // 2
+        front, tip = FRONT_ROWS, FRONT_ROWS + EDGE_ROWS // 2
+        root_row = FRONT_ROWS + 1 if row is None else int(row)
 
         def at(rows_xyz, q):
             return np.stack([np.interp(q, sc, rows_xyz[cols, i]) for i in range(3)], axis=1)
@@ -375,3 +385,102 @@ class LidPart(Part):
     def for_mask(self, mask) -> "LidPart":
         globe = next(g for g in mask.eyes if g.name == self.globe.name)
         return LidPart(mask, globe, self.drive)
+
+
+class CarunclePart(Part):
+    """The caruncle: the small pink mound in the eye's inner corner, on the globe between
+    the lids' ends (a mesh cap on the globe, its centre :data:`CARUNCLE_SIZE` degrees
+    lateral of the medial corner, moving with the corner).
+
+    Parameters
+    ----------
+    lid : LidPart
+        The lids of its eye (their corner this frame places it).
+    """
+
+    material = "caruncle"
+
+    def __init__(self, lid: LidPart):
+        self.lid = lid
+        self.name = f"caruncle_{lid.name[-1]}"
+        rings, segments = 6, 16
+        r, a = np.meshgrid(np.linspace(0.0, 1.0, rings + 1), np.linspace(0.0, 2 * np.pi, segments, endpoint=False),
+                           indexing="ij")
+        self._polar = (r, a)
+        j, k = np.meshgrid(np.arange(rings), np.arange(segments), indexing="ij")
+        a0 = j * segments + k
+        b0 = j * segments + (k + 1) % segments
+        quads = np.stack([a0, b0, b0 + segments, a0 + segments], axis=-1).reshape(-1, 4)
+        self._quads = quads
+        self._faces = None
+        self._uv = np.stack([(a / (2 * np.pi)).ravel(), r.ravel()], axis=1)
+
+    def shape(self, frame: Frame) -> MeshShape:
+        lid = self.lid
+        root, *_ = lid.margin_frame(frame, np.array([0.0]), True)
+        a_c, e_c, _ = to_globe(root, lid.centre, lid.lateral)
+        (wa, we), h = CARUNCLE_SIZE, CARUNCLE_HEIGHT
+        r, ang = self._polar
+        alpha = a_c[0] + wa * (1.0 + r * np.cos(ang))
+        el = e_c[0] + we * r * np.sin(ang)
+        rho = lid.radius + CLEARANCE + h * (1.0 - r**2) ** 0.6
+        P = from_globe(alpha, el, rho, lid.centre, lid.lateral)
+        dk = np.roll(P, -1, axis=1) - np.roll(P, 1, axis=1)
+        dj = np.empty_like(P)
+        dj[1:-1], dj[0], dj[-1] = P[2:] - P[:-2], P[1] - P[0], P[-1] - P[-2]
+        n = _cross(dj, dk)
+        n[0] = P[0] - lid.centre  # the apex: straight out
+        if (n[-2] * (P[-2] - lid.centre)).sum() < 0:
+            n = -n
+        n /= np.maximum(np.linalg.norm(n, axis=-1, keepdims=True), 1e-12)
+        if self._faces is None:
+            self._faces = LidPart._faces(self._quads, P, n)
+        return MeshShape(P.reshape(-1, 3), n.reshape(-1, 3), self._uv, self._faces)
+
+    def for_mask(self, mask) -> "CarunclePart":
+        return CarunclePart(self.lid.for_mask(mask))
+
+
+class TearPart(Part):
+    """The tear line: the thin wet meniscus along the lower lid, from its margin's back
+    edge a little way up the globe (a strip of three rows, its far edge on the globe's
+    clearance shell: it never enters the globe).
+
+    Parameters
+    ----------
+    lid : LidPart
+    """
+
+    material = "tear"
+
+    def __init__(self, lid: LidPart, count: int = 48):
+        self.lid = lid
+        self.name = f"tearline_{lid.name[-1]}"
+        self.s = np.linspace(0.04, 0.96, count)
+        k = np.arange(count - 1)
+        quads = np.concatenate([np.stack([k + j * count, k + 1 + j * count, k + 1 + (j + 1) * count,
+                                          k + (j + 1) * count], axis=1) for j in range(2)])
+        self._quads, self._faces = quads, None
+        v, u = np.meshgrid(np.linspace(0.0, 1.0, 3), self.s, indexing="ij")
+        self._uv = np.stack([u.ravel(), v.ravel()], axis=1)
+
+    def shape(self, frame: Frame) -> MeshShape:
+        lid = self.lid
+        edge, _, _, inward = lid.margin_frame(frame, self.s, False, row=FRONT_ROWS + EDGE_ROWS)
+        a, e, _ = to_globe(edge, lid.centre, lid.lateral)
+        # up the globe, into the aperture: the inward direction's share in el
+        shell = lid.radius + CLEARANCE
+        far = from_globe(a, e + TEAR_REACH, np.full_like(a, shell), lid.centre, lid.lateral)
+        mid = 0.5 * (edge + far)
+        out = mid - lid.centre
+        out /= np.linalg.norm(out, axis=1, keepdims=True)
+        mid = mid + TEAR_BULGE * out
+        P = np.stack([edge, mid, far])
+        P = clear_of_globe(P.reshape(-1, 3), lid.centre, shell).reshape(3, -1, 3)
+        n = np.broadcast_to(out, P.shape).copy()
+        if self._faces is None:
+            self._faces = LidPart._faces(self._quads, P, n)
+        return MeshShape(P.reshape(-1, 3), n.reshape(-1, 3), self._uv, self._faces)
+
+    def for_mask(self, mask) -> "TearPart":
+        return TearPart(self.lid.for_mask(mask))
