@@ -20,6 +20,7 @@ import pytest
 from facerender.files.rig import load_rig
 
 from facerender.cli import main as cli_main
+from facerender.files.rig import load_rig
 from facerender.paths import data_dir
 
 
@@ -297,11 +298,12 @@ class TestOutput:
 
     @pytest.fixture
     def small_disk(self, tmp_path):
-        """A 2 MB tmpfs (root with CAP_SYS_ADMIN); skipped elsewhere. A few whole-face OBJ
-        frames (skin, globes, cards: ~0.3 MB each at --density 400) fit, then it is full."""
+        """A 12 MB tmpfs (root with CAP_SYS_ADMIN); skipped elsewhere. A few whole-face OBJ
+        frames (skin, globes, teeth, lips, the mouth's inside: ~2.5 MB each at --density
+        400) fit, then it is full."""
         mnt = tmp_path / "disk"
         mnt.mkdir()
-        if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2m", "tmpfs", str(mnt)],
+        if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=12m", "tmpfs", str(mnt)],
                           capture_output=True).returncode:
             pytest.skip("cannot mount a small tmpfs here")
         yield mnt

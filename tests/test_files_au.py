@@ -85,8 +85,9 @@ class TestAppendixFiles:
         assert cli_main(["validate", *map(str, files)]) == 0
         assert len(capsys.readouterr().out.splitlines()) == len(files)
         # the appendix' four AUs (28 muscle files as printed), every chapter-3 AU, the jaw's hinges
-        assert {f.name for f in files} >= {*THESIS_AUS, "AU1L.mus", "AU12R_3.mus", "au26.au", "AU26_0.hinge"}
-        assert sum(f.suffix == ".au" for f in files) == 30  # 20 of the AUs issue, 10 of the eyes'
+        assert {f.name for f in files} >= {*THESIS_AUS, "AU1L.mus", "AU12R_3.mus", "au26.au", "AU26_0.hinge",
+                                         "au23.au", "AU23_0.mus"}  # and the lips'
+        assert sum(f.suffix == ".au" for f in files) == 36  # 20 of the AUs issue, 10 of the eyes', 6 of the lips'
 
 
 class TestReferences:

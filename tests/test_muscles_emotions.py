@@ -22,7 +22,7 @@ def without(rig, *names):
 
 class TestTable:
     def test_the_investigators_guide_prototypes(self):
-        assert PROTOTYPES == {"happiness": "6+12", "sadness": "1+4+15", "surprise": "1+2+5B+26",
+        assert PROTOTYPES == {"happiness": "6+12+25", "sadness": "1+4+15", "surprise": "1+2+5B+26",
                               "fear": "1+2+4+5+7+20+26", "anger": "4+5+7+23", "disgust": "9+15+16",
                               "contempt": "R12A+R14A"}
 
@@ -48,8 +48,8 @@ class TestNotation:
         lacking = without(rig, "AU5")
         assert format_facs(parse_facs("surprise", lacking), lacking) == "1+2+26"
         assert [(e, t.text) for e, t in left_out("surprise", lacking)] == [("surprise", "5B")]
-        assert {t.number for name in PROTOTYPES for t in parse_terms(name) if t.optional} == {5, 23}
-        assert {5, 23} <= PART_AUS and not PART_AUS & {6, 7, 9, 12, 15, 20, 26, 44}
+        assert {t.number for name in PROTOTYPES for t in parse_terms(name) if t.optional} == {5, 23, 25}
+        assert {5, 23, 25} <= PART_AUS and not PART_AUS & {6, 7, 9, 12, 15, 20, 26, 44}
 
     def test_the_other_terms_are_required(self, rig):
         with pytest.raises(InputError, match=r"unknown AU 15 .*\(in sadness: 1\+4\+15\)"):

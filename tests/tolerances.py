@@ -51,6 +51,15 @@ BLEND_READBACK_ATOL = 1e-6
 # In-between weights: exact arithmetic on a handful of floats.
 LEVEL_MIX_ATOL = 1e-12
 
+# --- the film look (tests/test_render_film.py) ------------------------------------------
+# The issue's least colour difference between the lips and the cheek (CIEDE2000).
+LIP_CHEEK_DELTA_E_MIN = 5.0
+# Zone texels that count as "in" a zone (its weight at least this).
+ZONE_IN = 0.8
+# A wrinkle's normal tilt seen by the BSDF: light from the side its slope faces is brighter
+# than light from the other, relative to the neutral face, by at least this factor.
+WRINKLE_TILT_GAIN = 1.1
+
 # --- parts (head, lids, lips, teeth, strands) and the canonical face -----------------
 # A similarity fit of exact, transformed points recovers them (float64 SVD).
 FIT_ATOL = 1e-9
@@ -59,6 +68,7 @@ SEAM_ATOL = 0.0
 # The head's tangent at the seam against the skin's (cosine of the angle between the
 # outward tangents): the head leaves the mask smoothly.
 SEAM_TANGENT_COS = 0.95
+
 # --- the facepath integrator (tests/test_render_integrator.py) ----------------------
 # Its image against path's at 512 spp each: the whole frame's mean, and the worst 8x8
 # block (relative): a light missed or counted twice moves a block by >= 5 %.
@@ -92,6 +102,20 @@ LID_STILL_DEG = 0.5
 LID_FOLD_MAX_SHARE = 0.01
 # Gaze angles against their wanted values (degrees; float arithmetic on a few numbers).
 GAZE_ATOL_DEG = 1e-6
+
+# --- mattes, motion blur, denoising, depth of field (tests/test_render_frame.py) -------
+# A pixel at a part's centre belongs to it: its Cryptomatte coverage at least this.
+MATTE_CENTRE_MIN = 0.9
+# Sub-frame poses against the cosine curve's closed form (mask units).
+SUBFRAME_ATOL = 1e-12
+# Motion blur: where the face does not move, the blurred frame differs from the sharp one
+# by no more than two seeds' noise does, plus this share.
+BLUR_STILL_SHARE = 0.15
+# The depth layer at a part's centre against the camera's distance to it (mask units).
+DEPTH_ATOL = 0.02
+# Denoised at N spp against raw at 2N: its FLIP (to a 512-spp reference) at most this share
+# of raw's (measured 0.85 at 128x128; the reference's own noise is the floor of both).
+DENOISE_GAIN = 1.0
 # EXR header attributes are float32: a zipper length read back from a frame's header.
 EXR_ATTR_RTOL = 1e-6
 

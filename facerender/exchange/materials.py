@@ -16,7 +16,8 @@ import warnings
 
 import numpy as np
 
-from ..render.materials import BROW_ALBEDO, CARUNCLE_ALBEDO, CAVITY_ALBEDO, LASH_ALBEDO, SKIN, eye_texture, iris_degrees
+from ..render.materials import (BROW_ALBEDO, CARUNCLE_ALBEDO, CAVITY_ALBEDO, LASH_ALBEDO, MOUTH, SKIN, eye_texture,
+                                iris_degrees)
 from ..render.phong import phong_to_beckmann
 from ..color import to_srgb8
 from .asset import Material
@@ -40,8 +41,8 @@ def phong_roughness(exponent: float) -> float:
 
 
 def material_for(name: str, shape=None) -> Material:
-    """The PBR material for a part's material name (``"skin"``, ``"lid"``, ``"eye"``,
-    ``"cavity"``, ``"brow"``, ``"lash"``).
+    """The PBR material for a part's material name (``"skin"``, ``"lid"``, ``"tear"``,
+    ``"eye"``, ``"cavity"``, ``"caruncle"``, ``"brow"``, ``"lash"`` and the mouth's).
 
     ``shape``: the part's shape (an eye's sphere sets the iris' angular size).
     """
@@ -60,5 +61,7 @@ def material_for(name: str, shape=None) -> Material:
         return Material(name, CAVITY_ALBEDO, 1.0)
     if name == "caruncle":
         return Material(name, CARUNCLE_ALBEDO, 0.2)
+    if name in MOUTH:
+        return Material(name, tuple(MOUTH[name]["kd"]), phong_roughness(MOUTH[name]["exponent"]))
     warnings.warn(f"no PBR look for material {name!r}: exported grey", stacklevel=2)
     return Material(name, _GREY, 0.6)

@@ -55,10 +55,12 @@ class FrameSink:
         EXR now.
     lock : FolderLock, optional
         The folder's lock, when the caller opened it (:func:`open_folder`) before planning.
+    view : str, optional
+        The previews' display transform (:data:`facerender.color.VIEWS`; default ACES 2.0).
     """
 
     def __init__(self, out, previews: bool, frames, count: int, ordered: bool = True, skipped=(),
-                 lock: FolderLock | None = None):
+                 lock: FolderLock | None = None, view: str | None = None):
         self.out, self.lock = (Path(out), lock) if lock is not None else open_folder(out)
         self.previews = None
         self.remade: list[int] = []
@@ -68,7 +70,10 @@ class FrameSink:
                 from ..render.preview import PreviewSink
 
                 # Out of order (a cluster), the MP4 and sheet are made from the PNGs at the end.
-                self.previews = PreviewSink(self.out, list(frames) if ordered else [], count)
+                from ..color import DEFAULT_VIEW
+
+                self.previews = PreviewSink(self.out, list(frames) if ordered else [], count,
+                                            view=view or DEFAULT_VIEW)
                 self.remade = self.previews.remake_missing(skipped)
         except BaseException:
             self.lock.release()

@@ -25,7 +25,7 @@ __all__ = ["PROTOTYPES", "PART_AUS", "SOURCE", "is_emotion", "expand", "left_out
 #: The prototypes, FACS notation (a letter is the prototype's own intensity; terms without
 #: one take the caller's, E for a pose).
 PROTOTYPES = {
-    "happiness": "6+12",
+    "happiness": "6+12+25",  # the smile with the lips parted, EMFACS' 6+12+25 (the Guide's is 6+12)
     "sadness": "1+4+15",
     "surprise": "1+2+5B+26",
     "fear": "1+2+4+5+7+20+26",

@@ -4,7 +4,8 @@ The arithmetic SPEC.md section 4 fixes (the thesis leaves it implicit; docs/musc
 
 - a zipper length z lies in [0, zipmax]; an affector's contraction is
   ``c = clamp(z, lmin, lmax) - lmin``;
-- a muscle moves each of its points by ``mobility * c * unit(dir)``;
+- a muscle moves each of its points by ``mobility * c * unit(dir)``; a sphincter draws its
+  closed curve toward its centre, similar to itself (its directions are the rest mask's);
 - within one zipper the displacements of a point add up;
 - across different zippers (different AUs, or the two sides of one AU) the displacements
   of one point combine by the rig's rule (:mod:`facerender.muscles.combine`: ``dominant``
@@ -151,18 +152,19 @@ class DenseRig:
                 for aff in zipper.affectors:
                     a = len(aff_zip)
                     v = np.zeros((rows * cols, 3))
+                    for r, c in aff.points:
+                        if not (0 <= r < rows and 0 <= c < cols):
+                            raise InputError(f"{au.name}: control point ({r}, {c}) outside the {rows} x {cols} grid")
                     for mus in aff.muscles:
-                        for r, c in mus.points:
-                            if not (0 <= r < rows and 0 <= c < cols):
-                                raise InputError(
-                                    f"{au.name}: control point ({r}, {c}) outside the {rows} x {cols} grid")
-                        if isinstance(mus, Hinge):
+                        if isinstance(mus, Hinge):  # bone: turned after the pulls
                             hinges.append((a, index[(au.name, side)], mus))
                             _add_joint(joints, au.name, mus, a)
-                            continue
-                        step = mus.mobility * mus.unit
-                        for r, c in mus.points:
-                            v[r * cols + c] += step
+                    try:
+                        steps = aff.unit_displacements(mask.control_points)  # muscles, sphincters
+                    except ValueError as exc:
+                        raise InputError(f"{au.name}: {exc}") from None
+                    for (r, c), step in steps.items():
+                        v[r * cols + c] += step
                     aff_zip.append(index[(au.name, side)])
                     lmin.append(aff.lmin)
                     lmax.append(aff.lmax)
@@ -173,7 +175,8 @@ class DenseRig:
         roots = tie_roots(mask.ties, (rows, cols))
         followers = np.flatnonzero(roots != np.arange(rows * cols))
         # Only the points some muscle pulls, and their tie groups, ever move: work on those.
-        touched = {r * cols + c for au in action_units for _, _, m in au.strands() for r, c in m.points}
+        touched = {r * cols + c for au in action_units for z in au.zippers for a in z.affectors
+                   for r, c in a.points}
         touched_roots = np.unique(roots[sorted(touched)]) if touched else np.zeros(0, dtype=np.int64)
         active = np.flatnonzero(np.isin(roots, touched_roots))
         vec = np.array(vec).reshape(n_aff, rows * cols, 3) if n_aff else np.zeros((0, rows * cols, 3))

@@ -1,5 +1,6 @@
 """Materials: a part's material name -> its BSDF (the skin and lids on the Phong BSDF, the
-eyes, the cavities, hair for the brows and lashes).
+eyes, the caruncles and tear lines, the cavities, the lips, teeth, gums and tongue, and
+Mitsuba's hair BSDF for the brows and lashes).
 
 Every function returns a ``mi.load_dict`` BSDF dict for the current variant. The skin is
 wrapped in ``twosided`` so a mask tessellated with either winding shades the same.
@@ -19,8 +20,9 @@ import numpy as np
 
 from .phong import bsdf_dict
 
-__all__ = ["SKIN", "MATERIALS", "part_bsdf", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "hair_bsdf",
-           "PUPIL_DEG", "IRIS_DEG", "CAVITY_ALBEDO", "CARUNCLE_ALBEDO", "BROW_PIGMENT", "LASH_PIGMENT", "BROW_ALBEDO", "LASH_ALBEDO"]
+__all__ = ["SKIN", "MOUTH", "MATERIALS", "part_bsdf", "skin_bsdf", "eye_texture", "eye_bsdf", "diffuse_bsdf", "hair_bsdf",
+           "PUPIL_DEG", "IRIS_DEG", "CAVITY_ALBEDO", "CARUNCLE_ALBEDO", "BROW_PIGMENT", "LASH_PIGMENT", "BROW_ALBEDO",
+           "LASH_ALBEDO"]
 
 #: The skin preset: a light, slightly ruddy diffuse base and a broad, weak sheen
 #: (kd + ks <= 1 per channel).
@@ -36,6 +38,15 @@ LIMBUS = (0.06, 0.04, 0.03)
 PUPIL = (0.01, 0.01, 0.01)
 #: The inside of the mouth and nostrils: nearly black, as in a photograph.
 CAVITY_ALBEDO = (0.02, 0.012, 0.012)
+#: The mouth's parts on the Phong BSDF (kd + ks <= 1 per channel): the lips' vermilion
+#: (redder and a little glossier than the skin: moist), enamel (ivory, glossy), gums and
+#: tongue (pink, wet). Plain looks to tell the parts apart; a film look may replace them.
+MOUTH = {
+    "lip": {"kd": [0.55, 0.25, 0.24], "ks": [0.08, 0.08, 0.08], "exponent": 30.0},
+    "teeth": {"kd": [0.86, 0.83, 0.74], "ks": [0.10, 0.10, 0.10], "exponent": 60.0},
+    "gums": {"kd": [0.62, 0.28, 0.30], "ks": [0.10, 0.10, 0.10], "exponent": 40.0},
+    "tongue": {"kd": [0.58, 0.26, 0.26], "ks": [0.12, 0.12, 0.12], "exponent": 35.0},
+}
 
 
 def skin_bsdf(kd=None, ks=None, exponent=None, variant: str | None = None) -> dict:
@@ -140,9 +151,17 @@ def _lash(spec, shape, variant):
     return hair_bsdf(LASH_PIGMENT)
 
 
+def _mouth(name):
+    def build(spec, shape, variant):
+        p = MOUTH[name]
+        return {"type": "twosided", "material": bsdf_dict(p["kd"], p["ks"], p["exponent"], variant)}
+
+    return build
+
+
 #: material name -> builder(scene spec, the part's shape, variant) -> BSDF dict.
 MATERIALS = {"skin": _skin, "lid": _skin, "eye": _eye, "cavity": _cavity, "caruncle": _caruncle, "tear": _tear,
-             "brow": _brow, "lash": _lash}
+             "brow": _brow, "lash": _lash, **{name: _mouth(name) for name in MOUTH}}
 
 
 def part_bsdf(material: str, spec, shape, variant: str) -> dict:

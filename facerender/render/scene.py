@@ -31,8 +31,8 @@ from ..limits import MAX_SPP, MIN_DIRECTION
 from ..paths import scenes_dir
 from .settings import MAX_SIDE
 
-__all__ = ["SceneSpec", "Camera", "load_scene", "scene_names", "fit_camera", "sampler_dict", "build_scene_dict",
-           "look_at"]
+__all__ = ["SceneSpec", "Camera", "load_scene", "scene_names", "fit_camera", "sampler_dict", "sensor_dict",
+           "build_scene_dict", "look_at"]
 
 
 @dataclass(frozen=True)
@@ -162,6 +162,23 @@ def _check(f: TomlFile) -> None:
         f.vector(backdrop, "position", bl)
         f.vector(backdrop, "size", bl, n=2, lo=MIN_DIRECTION)
         f.vector(backdrop, "albedo", bl, lo=0.0, bound=1.0)
+        f.vector(backdrop, "normal", bl, direction=True, default=())
+    # The film camera (render/lens.py) and look (render/film.py, render/environment.py).
+    for key, lo, hi in (("focal_length", 1.0, 2000.0), ("sensor_width", 1.0, 100.0), ("mask_unit_mm", 1.0, 1e4),
+                        ("fstop", 0.5, 128.0), ("focus_distance", 1e-3, 1e4)):
+        if key in cam:
+            f.number(cam, key, cl, lo, hi)
+    if skin is not None:
+        from .film import SKIN_MATERIALS
+
+        f.string(skin, "material", sl, choices=SKIN_MATERIALS, default="facephong")
+    env, envl = _table(f, data, "environment")
+    if env is not None:
+        from .environment import check_environment
+
+        f.string(env, "type", envl, choices=("studio",), default="studio")
+        f.number(env, "scale", envl, 0.0, 1e4, default=1.0)
+        check_environment(env, f.path)
 
 
 def fit_camera(spec: SceneSpec, bounds: np.ndarray, aspect: float = 1.0) -> Camera:
@@ -171,16 +188,14 @@ def fit_camera(spec: SceneSpec, bounds: np.ndarray, aspect: float = 1.0) -> Came
     at which the bounds' projected extent times ``margin`` fills the vertical fov (or the
     horizontal one, ``fov * aspect``, if the face is wider than the frame).
     """
+    from .lens import film_fov
+
     cam = spec.data["camera"]
-    fov = float(cam.get("fov", 28.0))
+    fov = film_fov(cam, aspect) or float(cam.get("fov", 28.0))
     up = tuple(cam.get("up", [0.0, 0.0, 1.0]))
     if cam.get("framing", "fit") != "fit":
         return Camera(tuple(cam["origin"]), tuple(cam["target"]), up, fov)
     return fit(cam["direction"], bounds, up=up, fov=fov, aspect=aspect, margin=float(cam.get("margin", 1.15)))
-
-
-# The face's area as the ambient light's "area" in its sampling weight (mask units^2).
-_AMBIENT_AREA = 2.0
 
 
 def look_at(origin, target, up):
@@ -203,8 +218,21 @@ def sampler_dict(spp: int) -> dict:
     return {"type": kind, "sample_count": spp}
 
 
+def sensor_dict(camera: Camera, width: int, height: int, spp: int, rfilter: str = "box", lens=None) -> dict:
+    """A ``perspective`` sensor (or ``thinlens`` with ``lens``: a :class:`.lens.Lens`)."""
+    d = {"type": "perspective", "fov": float(camera.fov), "fov_axis": "y", "near_clip": 0.01, "far_clip": 100.0,
+         "to_world": look_at(camera.origin, camera.target, camera.up),
+         "film": {"type": "hdrfilm", "width": int(width), "height": int(height), "pixel_format": "rgba",
+                  "component_format": "float32", "rfilter": {"type": rfilter}},
+         "sampler": sampler_dict(spp)}
+    if lens is not None:
+        d.update(type="thinlens", **lens.sensor_keys())
+    return d
+
+
 def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: int, height: int, spp: int,
-                     rfilter: str = "box", max_depth: int | None = None) -> dict:
+                     rfilter: str = "box", max_depth: int | None = None, lens=None,
+                     matte_sensor: bool = False) -> dict:
     """The ``mi.load_dict`` dict of one look with the face's parts in it.
 
     Parameters
@@ -219,6 +247,11 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
         Box + a fixed seed renders bit-identically run to run.
     max_depth : int, optional
         Path length; default the scene file's ``render.max_depth`` (6).
+    lens : facerender.render.lens.Lens, optional
+        A thin lens (depth of field); None: a pinhole.
+    matte_sensor : bool
+        Add ``matte_sensor``: the same camera with a box filter and one sample a pixel
+        (the Cryptomatte passes, :mod:`.cryptomatte`).
     """
     import mitsuba as mi
 
@@ -232,25 +265,26 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
         # facepath (JIT variants): every light at the first hit, 2.2x less noise than
         # path at equal spp in the studio look (docs/rendering.md); path in scalar ones.
         "integrator": integrator_dict(depth),
-        "sensor": {
-            "type": "perspective", "fov": float(camera.fov), "fov_axis": "y",
-            "near_clip": 0.01, "far_clip": 100.0,
-            "to_world": look_at(camera.origin, camera.target, camera.up),
-            "film": {"type": "hdrfilm", "width": int(width), "height": int(height), "pixel_format": "rgba",
-                     "component_format": "float32", "rfilter": {"type": rfilter}},
-            "sampler": sampler_dict(spp),
-        },
+        "sensor": sensor_dict(camera, width, height, spp, rfilter, lens),
     }
+    if matte_sensor:
+        d["matte_sensor"] = {**sensor_dict(camera, width, height, 1, "box", lens),
+                             "sampler": {"type": "independent", "sample_count": 1}}
     for name, shape in shapes.items():
         if name in d:
             raise ValueError(f"a part may not be called {name!r}")
         d[name] = shape
     # Emitters are picked in proportion to their sampling_weight: make it their power,
-    # or the weak ones would take as many shadow rays as the key (4x the noise here).
+    # or the weak ones would take as many shadow rays as the key. The constant ambient
+    # gets none: a cosine-weighted BSDF sample finds it better than a uniform sphere
+    # sample (measured, docs/rendering.md), and facepath samples every weighted light.
     if "ambient" in data:
         rad = list(data["ambient"]["radiance"])
-        d["ambient"] = {"type": "constant", "radiance": {"type": "rgb", "value": rad},
-                        "sampling_weight": float(np.mean(rad)) * math.pi * _AMBIENT_AREA}
+        d["ambient"] = {"type": "constant", "radiance": {"type": "rgb", "value": rad}, "sampling_weight": 0.0}
+    if "environment" in data:
+        from .environment import environment_dict
+
+        d["environment"] = environment_dict(data["environment"])
     target_default = tuple(camera.target)
     for i, light in enumerate(data.get("light", [])):
         w, h = light["size"]
@@ -265,6 +299,7 @@ def build_scene_dict(spec: SceneSpec, shapes: dict, *, camera: Camera, width: in
         b = data["backdrop"]
         w, h = b["size"]
         pos = np.asarray(b["position"], float)
-        tw = look_at(pos, pos + [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale([w / 2, h / 2, 1.0])
+        facing = np.asarray(b.get("normal", [0.0, -1.0, 0.0]), float)  # toward the face
+        tw = look_at(pos, pos + facing, [0.0, 0.0, 1.0]) @ mi.ScalarTransform4f().scale([w / 2, h / 2, 1.0])
         d["backdrop"] = {"type": "rectangle", "to_world": tw, "bsdf": diffuse_bsdf(b["albedo"])}
     return d
