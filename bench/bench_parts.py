@@ -3,7 +3,8 @@
 For a handful of expressions (lids, gaze, brows, lips, jaw), the median time of each
 part's ``shape(frame)`` (the parts in the face's order, each seeing the ones before it:
 the lids read the skin and the globes, the lips the teeth; their collision constraints
-run inside), and of the whole ``Face.shape``. Then the two collision constraints' least
+run inside), and of the whole ``Face.shape``, with the mouth's parts' and the hair
+strands' (brows, lashes) share of it. Then the two collision constraints' least
 clearances over the sweeps the tests make, at this density:
 
 - the lids from the globes (every lid and gaze AU alone and in pairs at A-E): the exact
@@ -26,6 +27,8 @@ EXPRESSIONS = ("neutral", "1+2+5", "43", "61+63", "4+42", "L46", "12", "18", "25
 MOUTH_AUS = ("18", "22", "23", "24", "25", "26", "27", "28")
 #: The mouth's parts (their share of a frame).
 MOUTH_PARTS = ("teeth_upper", "teeth_lower", "gums_upper", "gums_lower", "tongue", "lips", "cavity_mouth")
+#: The hair strands' parts (brows and lashes).
+STRAND_PARTS = ("brow_l", "brow_r", "lashes_upper_l", "lashes_lower_l", "lashes_upper_r", "lashes_lower_r")
 
 
 def _clearance(face, rig, levels) -> tuple[float, str, int]:
@@ -102,10 +105,14 @@ def main(repeat: int = 100):
         wholes.append(whole)
         rows.append(row)
         print(f"{expr:<10} " + " ".join(f"{v:11.3f}" for v in row) + f" {whole:11.3f}")
-    mouth = [i for i, n in enumerate(names) if n in MOUTH_PARTS]
-    share = float(np.median([sum(r[i] for i in mouth) for r in rows]))
+    def share(group):
+        cols = [i for i, n in enumerate(names) if n in group]
+        return float(np.median([sum(r[i] for i in cols) for r in rows]))
+
+    strands = sum(len(face.shape(None)[n].points) for n in STRAND_PARTS if n in names)
     print(f"pose -> every part (Face.shape): {np.median(wholes):.2f} ms/pose (median over expressions)  "
-          f"[target <= 10 ms]; the mouth's parts {share:.2f} ms of it")
+          f"[target <= 10 ms]; the mouth's parts {share(MOUTH_PARTS):.2f} ms of it, the brows' and lashes' "
+          f"{strands} strands {share(STRAND_PARTS):.2f} ms")
     t = time.perf_counter()
     worst, where, n = _clearance(face, rig, "ABCDE")
     print(f"lids' (caruncles', tear lines') least clearance from the globes over {n} poses (lid and gaze AUs alone and in pairs at A-E): "

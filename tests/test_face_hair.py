@@ -1,6 +1,8 @@
 """Brows and lashes: strands rooted on the skin at fixed (u, v) and on the lid margins,
 moving with what they grow from; drawn as curves, exported as polylines."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -9,7 +11,7 @@ from facerender.face.geometry import StrandShape
 from facerender.face.parts.hair import POINTS, BrowPart
 from facerender.files.rig import load_rig
 from facerender.skin.tessellate import surface_basis
-from tolerances import BROW_MOVE_MIN, ROOT_ATOL
+from tolerances import BROW_MATTE_MIN, BROW_MOVE_MIN, ROOT_ATOL
 
 DENSITY = 1500
 BROWS = ("brow_l", "brow_r")
@@ -27,9 +29,16 @@ def face(rig):
 
 
 def skin_at(rig, uv, pose):
-    """The skin's exact surface at (u, v) for ``pose``: the patch evaluated on its own."""
-    B = surface_basis(rig.mask, uv)[0]
-    return B @ rig.control_points(pose).reshape(-1, 3)
+    """The skin's exact surface at (u, v) for ``pose``: the bicubic tensor-product patch
+    evaluated on its own, by SciPy's B-splines (not the package's basis), in float64:
+    S(u, v) = sum_r sum_c N_r(v) N_c(u) P[r, c]."""
+    from scipy.interpolate import BSpline
+
+    P = np.asarray(rig.control_points(pose), np.float64)
+    R, C, _ = P.shape
+    Nu = BSpline(np.asarray(rig.mask.u_knots, float), np.eye(C), 3)(uv[:, 0])
+    Nv = BSpline(np.asarray(rig.mask.v_knots, float), np.eye(R), 3)(uv[:, 1])
+    return np.einsum("mr,mc,rcx->mx", Nv, Nu, P)
 
 
 class TestBrows:
@@ -153,45 +162,70 @@ class TestStrandShape:
         assert np.all(s.points >= lo) and np.all(s.points <= hi)
 
 
-def test_obj_export_writes_strands_as_lines(tmp_path):
-    """pose --out F.obj: one object a part; the brows and lashes as polylines (l)."""
+def test_obj_export_writes_strands_as_lines(tmp_path, face):
+    """pose --out F.obj: one object a part; the brows and lashes (objects brow_l, brow_r,
+    lashes_*) as line elements (l), one a strand, through the strands' points root first;
+    the triangle parts have none."""
     from facerender.cli import main
 
     out = tmp_path / "f.obj"
     assert main(["pose", "43", "--out", str(out), "--density", str(DENSITY)]) == 0
-    objects, current, lines = {}, None, {}
+    vertices, objects, current = [], {}, None
     for line in out.read_text().splitlines():
-        if line.startswith("o "):
-            current = line[2:]
-            objects[current] = 0
-            lines[current] = 0
-        elif line.startswith("l "):
-            lines[current] += 1
-            assert len(line.split()) == 1 + POINTS
+        tag, _, rest = line.partition(" ")
+        if tag == "o":
+            current = objects.setdefault(rest, [])
+        elif tag == "v":
+            vertices.append([float(x) for x in rest.split()[:3]])
+        elif tag == "l":
+            current.append([int(i) - 1 for i in rest.split()])
+    vertices = np.array(vertices)
+    shape = face.shape("43")
     for name in (*BROWS, *LASHES):
-        assert lines[name] == len(Face(load_rig(), DENSITY).shape("43")[name].points), name
-    assert lines["skin"] == 0 and lines["lid_l"] == 0
+        strands = shape[name].points
+        assert np.shape(objects[name]) == strands.shape[:2], name
+        np.testing.assert_allclose(vertices[np.array(objects[name])], strands, atol=1e-6)
+    assert objects["skin"] == [] and objects["lid_l"] == []
 
 
 @pytest.mark.slow
-def test_the_renderer_draws_the_brows_and_moves_them(mitsuba_variant, face):
-    """The brows are curves in the scene, dark over the skin, and move in place with AU1+2."""
+def test_the_renderer_draws_the_strands_and_moves_them(mitsuba_variant, face):
+    """The brows and lashes are curves in the scene, dark over the skin, named in the
+    Cryptomatte layers (objects brow_l ... and materials brow, lash), and move in place
+    with AU1+2."""
     from facerender.camera import project
-    from facerender.render.renderer import FaceRenderer
+    from facerender.render import cryptomatte as cm
     from facerender.render.settings import RenderSettings
+    from facerender.render.still import shoot
 
-    r = FaceRenderer(face, RenderSettings(width=96, height=96, spp=8, scene="facs", adaptive=False))
-    size = (96, 96)
+    res = 96
+    settings = RenderSettings(width=res, height=res, spp=8, seed=0, scene="facs", adaptive=False,
+                              aovs=("cryptomatte",), aov_spp=8)
 
-    def darkness_at(rgba, pts):
-        px = np.clip(np.round(project(r.camera, pts, size)).astype(int), 0, 95)
+    def pixels(camera, pts):
+        return np.clip(np.round(project(camera, pts, (res, res))).astype(int), 0, res - 1)
+
+    def darkness_at(rgba, camera, pts):
+        px = pixels(camera, pts)
         return rgba[px[:, 1], px[:, 0], :3].mean()
 
-    rest_img, _, rest = r.render_pose(face.pose("neutral"))
-    brows = np.concatenate([rest[n].points[:, 2] for n in BROWS])  # each strand's third point
+    rest = shoot(face, "neutral", settings)
+    names = json.loads(rest.attrs[f"cryptomatte/{cm.layer_key('CryptoObject')}/manifest"])
+    materials = json.loads(rest.attrs[f"cryptomatte/{cm.layer_key('CryptoMaterial')}/manifest"])
+    assert {*BROWS, *LASHES} <= set(names) and {"brow", "lash"} <= set(materials)
+    for name in BROWS:  # the brow's matte covers the pixels its strands' middles fall in
+        px = pixels(rest.camera, rest.shape[name].points[:, 2])
+        for layer, key in (("CryptoObject", name), ("CryptoMaterial", "brow")):
+            matte = cm.decode(rest.layers, rest.attrs, layer, key)
+            assert np.median(matte[px[:, 1], px[:, 0]]) >= BROW_MATTE_MIN, (layer, key)
+        other = cm.decode(rest.layers, rest.attrs, "CryptoObject", BROWS[name == BROWS[0]])
+        assert other[px[:, 1], px[:, 0]].max() == 0  # each brow under its own name
+    lashes = cm.decode(rest.layers, rest.attrs, "CryptoMaterial", "lash")
+    assert lashes.sum() > 0
+    brows = np.concatenate([rest.shape[n].points[:, 2] for n in BROWS])  # each strand's third point
     below = brows - [0.0, 0.0, 0.12]  # the skin under the eye cover fold
-    assert darkness_at(rest_img, brows) < 0.8 * darkness_at(rest_img, below)
-    up_img, _, up = r.render_pose(face.pose("1+2"))
-    moved = np.concatenate([up[n].points[:, 2] for n in BROWS])
+    assert darkness_at(rest.rgba, rest.camera, brows) < 0.8 * darkness_at(rest.rgba, rest.camera, below)
+    up = shoot(face, "1+2", settings)
+    moved = np.concatenate([up.shape[n].points[:, 2] for n in BROWS])
     assert moved[:, 2].mean() > brows[:, 2].mean() + 0.05
-    assert darkness_at(up_img, moved) < 0.8 * darkness_at(up_img, moved - [0.0, 0.0, 0.12])
+    assert darkness_at(up.rgba, up.camera, moved) < 0.8 * darkness_at(up.rgba, up.camera, moved - [0.0, 0.0, 0.12])

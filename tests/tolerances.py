@@ -143,3 +143,7 @@ KEEP_PART = 0.50
 ROOT_ATOL = 1e-6
 # A brow that "moves" with AU1, AU2, AU4 moves at least this far on average (mask units).
 BROW_MOVE_MIN = 0.02
+# A brow's Cryptomatte coverage (object and material) at the pixels its strands' middles
+# fall in, median over the strands (96 x 96, 8 one-sample passes: the hairs are thinner
+# than a pixel, so the skin shares most pixels with them).
+BROW_MATTE_MIN = 0.2

@@ -155,6 +155,12 @@ class StrandShape:
         S strands of K points, mask units; ``points[:, 0]`` are the roots.
     radii : (S, K) float64
         The strand's radius at each point, mask units.
+
+    Examples
+    --------
+    >>> s = StrandShape(np.array([[[0.0, 0, 0], [0, 0, 0.1], [0, 0, 0.2]]]), np.full((1, 3), 0.01))
+    >>> [p.shape for p in s.polylines()], s.to_mesh(sides=4).positions.shape
+    ([(3, 3)], (12, 3))
     """
 
     points: np.ndarray

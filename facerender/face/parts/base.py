@@ -66,7 +66,7 @@ class Part:
     frames_camera: bool = True
 
     def shape(self, frame: Frame):
-        """This part's shape in ``frame`` (a MeshShape, SphereShape or CardShape)."""
+        """This part's shape in ``frame`` (a MeshShape, SphereShape, CardShape or StrandShape)."""
         raise NotImplementedError
 
     def for_mask(self, mask) -> "Part":

@@ -26,7 +26,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...skin.sculpt import grid_to_uv
+from ...skin.tessellate import surface_basis
 from ..geometry import StrandShape
+from .aperture import bump
 from .base import Frame, Part
 from .eyerig import eye_side
 
@@ -66,8 +69,6 @@ def brow_grid(t: np.ndarray, w: np.ndarray):
     """(row, col) of the left brow's points at (t, w), and each hair's direction (drow,
     dcol): up at the head, turning to run along the brow toward the tail; the upper and
     lower hairs lean toward the middle line."""
-    from .aperture import bump
-
     col = _HEAD_COL + (_TAIL_COL - _HEAD_COL) * t
     centre = _ROW - _ARCH * bump(t, 0.55) + _DROP * t**3
     half = _HALF[0] + (_HALF[1] - _HALF[0]) * t
@@ -102,14 +103,24 @@ class BrowPart(Part):
         Strands.
     seed : int
         The layout's random seed (each side mirrors the other's layout).
+
+    Examples
+    --------
+    >>> from facerender.face import Face
+    >>> from facerender.files.rig import load_rig
+    >>> face = Face(load_rig(), density=1500)
+    >>> brow = face.part("brow_l")
+    >>> strands = face.shape("1")["brow_l"]
+    >>> strands.points.shape, brow.uv.shape  # 320 strands of 6 points, a root (u, v) each
+    ((320, 6, 3), (320, 2))
+    >>> bool(np.allclose(strands.points[:, 0], brow.roots(face.rig.control_points(face.pose("1")))))
+    True
     """
 
     material = "brow"
+    frames_camera = False  # the framing stays the skin and the globes
 
     def __init__(self, mask, side: int, count: int = BROW_STRANDS, seed: int = 1):
-        from ...skin.sculpt import grid_to_uv
-        from ...skin.tessellate import surface_basis
-
         self.mask, self.side, self.count, self.seed = mask, side, count, seed
         self.name = f"brow_{'lr'[side]}"
         rng = np.random.default_rng(seed)
@@ -160,9 +171,21 @@ class LashPart(Part):
     lid : facerender.face.parts.lids.LidPart
     which : {"upper", "lower"}
     seed : int
+
+    Examples
+    --------
+    >>> from facerender.face import Face
+    >>> from facerender.files.rig import load_rig
+    >>> face = Face(load_rig(), density=1500)
+    >>> open_, closed = face.shape("neutral"), face.shape("43")
+    >>> open_["lashes_upper_l"].points.shape
+    (80, 6, 3)
+    >>> bool(closed["lashes_upper_l"].points[:, 0, 2].mean() < open_["lashes_upper_l"].points[:, 0, 2].mean())
+    True
     """
 
     material = "lash"
+    frames_camera = False
 
     def __init__(self, lid, which: str, seed: int = 2):
         self.lid, self.which, self.seed = lid, which, seed

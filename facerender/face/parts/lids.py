@@ -399,6 +399,7 @@ class CarunclePart(Part):
     """
 
     material = "caruncle"
+    frames_camera = False
 
     def __init__(self, lid: LidPart):
         self.lid = lid
@@ -452,6 +453,7 @@ class TearPart(Part):
     """
 
     material = "tear"
+    frames_camera = False
 
     def __init__(self, lid: LidPart, count: int = 48):
         self.lid = lid
