@@ -123,8 +123,12 @@ class TestLashes:
             d = np.linalg.norm(roots[:, None] - np.asarray(lid.positions)[None], axis=-1).min(axis=1)
             assert d.max() < 0.02, name
 
-    def test_upper_lashes_curl_up_lower_lashes_down(self, face):
-        shape = face.shape("neutral")
+    @pytest.mark.parametrize("expr", ["neutral", "5", "63"])
+    def test_upper_lashes_curl_up_lower_lashes_down(self, face, expr):
+        """Also with the upper lid retracted (5, 63: its margin's front faces down there;
+        lashes in that frame pointed down). Looking down (64) or closed, the upper lashes'
+        tips may fall below their roots, as real ones do."""
+        shape = face.shape(expr)
         for eye in "lr":
             up, lo = shape[f"lashes_upper_{eye}"].points, shape[f"lashes_lower_{eye}"].points
             assert np.median(up[:, -1, 2] - up[:, 0, 2]) > 0 > np.median(lo[:, -1, 2] - lo[:, 0, 2])

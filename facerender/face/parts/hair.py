@@ -14,9 +14,11 @@ recomputed every frame, so it moves, turns and stretches with it:
   along the body, the upper and lower hairs leaning toward the brow's middle line), lifted
   a little off the skin and laid back onto it;
 - **lashes** (:class:`LashPart`, ``lashes_upper_l`` ...): roots at fixed places ``s``
-  along a lid's margin, on the margin's front edge (:meth:`LidPart.margin_frame`), curling
-  away from the aperture (the upper lashes up, the lower down) in the lid's frame there, so
-  they close with the lid.
+  along a lid's margin, on the margin's front edge (:meth:`LidPart.margin_frame`), so they
+  close with the lid; each leaves along the globe's radius through its root and curls
+  along the globe's meridian away from the aperture (the upper lashes up, the lower down).
+  The globe's frame, not the lid's surface normal: a retracted upper lid (AU5, 63) faces
+  down at its margin, and lashes in its frame would point down and bunch.
 
 The layout is random but fixed (a seeded generator per part): the same mask gives the
 same strands in every run and every frame.
@@ -32,6 +34,7 @@ from ..geometry import StrandShape
 from .aperture import bump
 from .base import Frame, Part
 from .eyerig import eye_side
+from .lids import to_globe
 
 __all__ = ["BrowPart", "LashPart", "BROW_STRANDS", "LASH_STRANDS", "POINTS"]
 
@@ -198,15 +201,27 @@ class LashPart(Part):
         self.s = 0.06 + 0.88 * s
         middle = np.sin(np.pi * self.s)  # longest in the middle of the lid
         self.length = LASH_LENGTH[which] * (0.45 + 0.55 * middle) * rng.uniform(0.85, 1.1, n)
-        # leaving the margin: out of the lid, tilted toward the aperture, then curling away
-        self.tilt = np.radians(rng.uniform(0.0, 15.0, n))
+        # leaving the margin: off the globe's radius, tilted toward the aperture (the upper
+        # lashes by 20-35 degrees: they leave the lid forward and a little down, as the
+        # tarsal plate holds them), then curling away from it
+        self.tilt = np.radians(rng.uniform(20.0, 35.0, n) if which == "upper" else rng.uniform(0.0, 15.0, n))
         self.turn = np.radians(rng.uniform(80.0, 110.0, n) if which == "upper" else rng.uniform(50.0, 70.0, n))
         # fanning out toward the corners
         self.fan = 0.35 * (self.s - 0.5) + rng.uniform(-0.05, 0.05, n)
         self._radii = np.linspace(*LASH_RADIUS, POINTS)[None].repeat(n, axis=0)
 
     def shape(self, frame: Frame) -> StrandShape:
-        root, along, out, inward = self.lid.margin_frame(frame, self.s, self.which == "upper")
+        lid = self.lid
+        root, along, _, _ = lid.margin_frame(frame, self.s, self.which == "upper")
+        # the globe's frame at the root: out along its radius, "inward" along its meridian
+        # toward the aperture (down for the upper lid), d(out)/d(el) being up
+        alpha, el, _ = to_globe(root, lid.centre, lid.lateral)
+        a_, e_ = np.radians(alpha), np.radians(el)
+        L = lid.lateral
+        out = np.stack([L * np.sin(a_) * np.cos(e_), -np.cos(a_) * np.cos(e_), np.sin(e_)], axis=1)
+        up = np.stack([-L * np.sin(a_) * np.sin(e_), np.cos(a_) * np.sin(e_), np.cos(e_)], axis=1)
+        inward = -up if self.which == "upper" else up
+        along = _unit(along - (along * out).sum(axis=1, keepdims=True) * out)
         a = np.linspace(0.0, 1.0, POINTS)
         # direction along the lash: angle from "out" toward "inward", tilt - turn * a^1.5
         theta = self.tilt[:, None] - self.turn[:, None] * a[None] ** 1.5
