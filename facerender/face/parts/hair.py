@@ -14,7 +14,7 @@ recomputed every frame, so it moves, turns and stretches with it:
   along the body, the upper and lower hairs leaning toward the brow's middle line), lifted
   a little off the skin and laid back onto it;
 - **lashes** (:class:`LashPart`, ``lashes_upper_l`` ...): roots at fixed places ``s``
-  along a lid's margin, on the margin's front edge (:meth:`LidPart.margin_frame`), so they
+  along a lid's margin, on the margin's front edge (:meth:`LidPart.margin_points`), so they
   close with the lid; each leaves along the globe's radius through its root and curls
   along the globe's meridian away from the aperture (the upper lashes up, the lower down).
   The globe's frame, not the lid's surface normal: a retracted upper lid (AU5, 63) faces
@@ -212,7 +212,7 @@ class LashPart(Part):
 
     def shape(self, frame: Frame) -> StrandShape:
         lid = self.lid
-        root, along, _, _ = lid.margin_frame(frame, self.s, self.which == "upper")
+        root, along = lid.margin_points(frame, self.s, self.which == "upper")
         # the globe's frame at the root: out along its radius, "inward" along its meridian
         # toward the aperture (down for the upper lid), d(out)/d(el) being up
         alpha, el, _ = to_globe(root, lid.centre, lid.lateral)

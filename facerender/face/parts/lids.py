@@ -339,48 +339,37 @@ class LidPart(Part):
             tri = tri[:, ::-1]
         return np.ascontiguousarray(tri, np.int32)
 
-    def margin_frame(self, frame: Frame, s: np.ndarray, upper: bool, row: int | None = None):
-        """Points on one margin's front edge at parameters ``s`` (M,) in [0, 1] (medial to
-        lateral corner), this frame, and the lid's frame there: what lashes grow from.
+    def margin_points(self, frame: Frame, s: np.ndarray, upper: bool, row: int | None = None):
+        """Points on one margin at parameters ``s`` (M,) in [0, 1] (medial to lateral
+        corner), this frame, and the margin's direction there: what lashes grow from, where
+        the caruncle and the tear line sit.
 
         Reads the lid's shape of ``frame`` (this part must have been shaped in it).
-        ``row`` picks another row of the profile for ``root`` (default: just round the
-        front edge; ``FRONT_ROWS + EDGE_ROWS`` is the back edge, against the globe).
+        ``row`` picks the row of the profile (default: just round the front edge, where
+        lashes grow; ``FRONT_ROWS + EDGE_ROWS`` is the back edge, against the globe).
 
         Returns
         -------
-        root, along, out, inward : (M, 3) float64 each
-            The point; the unit tangent along the margin (toward the lateral corner); the
-            unit normal out of the lid's front (at the front edge); the unit direction in
-            the front's plane from its edge toward the margin's tip, into the aperture
-            (down for the upper lid).
+        points, along : (M, 3) float64 each
+            The points; the unit tangent along the margin's front edge (toward the lateral
+            corner).
         """
         f = self._setup_for(frame.shapes["skin"])
-        shape = frame.shapes[self.name]
         K = len(f["loop"])
-        P = np.asarray(shape.positions, np.float64).reshape(-1, K, 3)
-        N = np.asarray(shape.normals, np.float64).reshape(-1, K, 3)
+        P = np.asarray(frame.shapes[self.name].positions, np.float64).reshape(-1, K, 3)
         end = f["end"]
         cols = np.arange(end + 1) if upper else np.r_[end:K, 0]
         order = np.argsort(f["s"][cols], kind="stable")
         cols, sc = cols[order], f["s"][cols][order]
-        front, tip = FRONT_ROWS, FRONT_ROWS + EDGE_ROWS // 2
-        root_row = FRONT_ROWS + 1 if row is None else int(row)
 
         def at(rows_xyz, q):
             return np.stack([np.interp(q, sc, rows_xyz[cols, i]) for i in range(3)], axis=1)
 
         s = np.asarray(s, np.float64)
-        root = at(P[root_row], s)
+        points = at(P[FRONT_ROWS + 1 if row is None else int(row)], s)
         eps = 1e-3
-        along = at(P[front], np.minimum(s + eps, 1.0)) - at(P[front], np.maximum(s - eps, 0.0))
-        def unit(v):
-            return v / np.maximum(np.linalg.norm(v, axis=1, keepdims=True), 1e-12)
-
-        out = unit(at(N[front - 1], s))  # the front's normal, just before the edge rounds
-        inward = at(P[tip], s) - at(P[front], s)
-        inward -= (inward * out).sum(axis=1, keepdims=True) * out
-        return root, unit(along), out, unit(inward)
+        along = at(P[FRONT_ROWS], np.minimum(s + eps, 1.0)) - at(P[FRONT_ROWS], np.maximum(s - eps, 0.0))
+        return points, along / np.maximum(np.linalg.norm(along, axis=1, keepdims=True), 1e-12)
 
     def for_mask(self, mask) -> "LidPart":
         globe = next(g for g in mask.eyes if g.name == self.globe.name)
@@ -418,7 +407,7 @@ class CarunclePart(Part):
 
     def shape(self, frame: Frame) -> MeshShape:
         lid = self.lid
-        root, *_ = lid.margin_frame(frame, np.array([0.0]), True)
+        root, _ = lid.margin_points(frame, np.array([0.0]), True)
         a_c, e_c, _ = to_globe(root, lid.centre, lid.lateral)
         (wa, we), h = CARUNCLE_SIZE, CARUNCLE_HEIGHT
         r, ang = self._polar
@@ -468,9 +457,9 @@ class TearPart(Part):
 
     def shape(self, frame: Frame) -> MeshShape:
         lid = self.lid
-        edge, _, _, inward = lid.margin_frame(frame, self.s, False, row=FRONT_ROWS + EDGE_ROWS)
+        edge, _ = lid.margin_points(frame, self.s, False, row=FRONT_ROWS + EDGE_ROWS)
         a, e, _ = to_globe(edge, lid.centre, lid.lateral)
-        # up the globe, into the aperture: the inward direction's share in el
+        # from the back edge up the globe, into the aperture, onto the clearance shell
         shell = lid.radius + CLEARANCE
         far = from_globe(a, e + TEAR_REACH, np.full_like(a, shell), lid.centre, lid.lateral)
         mid = 0.5 * (edge + far)
