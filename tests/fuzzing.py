@@ -7,7 +7,7 @@ OpenFace and py-feat AU tracks) and the regression manifest (``tests/regress.tom
 folder, applies one mutation (:data:`MUTATIONS`: extreme numbers, bad tokens, deleted,
 doubled or swapped tokens and lines, truncation, bytes that are not UTF-8, a FIFO or a
 device in the file's place), then runs ``validate`` on it and the command that uses it
-(``pose`` for the rig's files and scenes, ``render --format obj --frames 0:1`` for
+(``pose`` for the rig's files and scenes, ``render --format obj --frames 0:0`` for
 scripts, timelines and tracks).
 
 A command may only
@@ -118,7 +118,8 @@ def _pose(expr):
 
 
 def _track(*extra):
-    return ("render", "{F}", "--format", "obj", "--frames", "0:1", "--rig", "{D}/rig/face.file", "--density", "400",
+    # frame 0 only: every script that validates has it (a one-frame track has no frame 1)
+    return ("render", "{F}", "--format", "obj", "--frames", "0:0", "--rig", "{D}/rig/face.file", "--density", "400",
             "--out", "{O}/meshes", "--quiet", *extra)
 
 

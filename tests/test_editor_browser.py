@@ -214,6 +214,7 @@ def test_molder_drag_at_constant_depth_and_xray(editor, page):
     st = editor.state
     page.get_by_role("button", name="reset zippers").click()
     page.get_by_role("tab", name="Molder").click()
+    settle(page, editor)  # the reset's answer drawn: it cannot untick the box ticked next
     field(page, "molder").check()
     field(page, "xray").check()
     wait_for(lambda: editor.molder_tab.on, what="molder mode")

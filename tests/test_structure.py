@@ -80,3 +80,26 @@ def test_docstring_examples_run(name):
         runner.run(test)
     result = runner.summarize(verbose=False)
     assert result.failed == 0, f"{result.failed} of {result.attempted} docstring examples in {name} fail"
+
+
+def test_a_frames_shape_does_not_depend_on_the_frames_before():
+    """``Face.shape`` is a pure function of the pose: every part's geometry of a pose is
+    bit-identical whether it is shaped first, last, or after other poses (a render farm
+    shapes frames in any order; a resumed render only some of them)."""
+    import numpy as np
+
+    from facerender.face import Face
+    from facerender.files.rig import load_rig
+
+    poses = ["L12E", "L1C", "43E", "26E", "1+2+4", "anger", "neutral", "R12E", "63E"]
+
+    def shapes(order):
+        face = Face(load_rig(), density=3000)
+        return {p: face.shape(p) for p in order}
+
+    a, b = shapes(poses), shapes(poses[::-1])
+    differ = [(p, name, attr) for p in poses for name in a[p].parts
+              for attr in ("positions", "normals", "faces", "uv", "center", "forward")
+              if hasattr(a[p].parts[name], attr)
+              and not np.array_equal(getattr(a[p].parts[name], attr), getattr(b[p].parts[name], attr))]
+    assert differ == []

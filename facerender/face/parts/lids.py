@@ -317,7 +317,9 @@ class LidPart(Part):
         ok = length > 1e-12
         if ok.all():
             return n / length
-        radial = P - self.centre
+        # where the sheet has no area (its corners) the radial direction, signed as the
+        # cross products are: a frame's normals never depend on the frames shaped before
+        radial = (P - self.centre) * f["orient"]
         radial /= np.sqrt((radial * radial).sum(axis=-1, keepdims=True))
         return np.where(ok, n / np.maximum(length, 1e-12), radial)
 
