@@ -99,7 +99,7 @@ def test_a_frames_shape_does_not_depend_on_the_frames_before():
 
     a, b = shapes(poses), shapes(poses[::-1])
     differ = [(p, name, attr) for p in poses for name in a[p].parts
-              for attr in ("positions", "normals", "faces", "uv", "center", "forward")
+              for attr in ("positions", "normals", "faces", "uv", "center", "forward", "points", "radii")
               if hasattr(a[p].parts[name], attr)
               and not np.array_equal(getattr(a[p].parts[name], attr), getattr(b[p].parts[name], attr))]
     assert differ == []
