@@ -64,6 +64,7 @@ class Drawing:
         self.strip_points: SurfacePoints | None = None
         self._strips_for = None
         self.version = 0
+        self.last_seq = None  # the latest drag seq applied (pose_changed)
 
     # -- the strips on the skin ------------------------------------------------------
     def _update_strips(self) -> None:
@@ -135,13 +136,21 @@ class Drawing:
                                                      "faces": np.asarray(m.faces, np.uint32)},
                          client=client, slot=slot)
 
-    def pose_changed(self, seq=None, client=None) -> None:
+    def pose_changed(self, seq=None, client=None, parts: bool = True) -> None:
         """The control points for the pose shown; before them, the parts besides the skin
-        that move with the pose (so the page draws them all in one frame)."""
+        that move with the pose (so the page draws them all in one frame). ``parts=False``:
+        the control points only (a molder drag; its release re-sends the parts)."""
         self.version += 1
+        # Every cp carries the latest drag seq the server has applied: the "cp" slot keeps
+        # only the newest unsent cp, so a later one (a reset, a mode change) may replace
+        # the one answering a drag; it shows that drag too, so it answers it (else the page
+        # waits for an answer that never comes and the drag stops after one step).
+        if seq is not None:
+            self.last_seq = seq
+        seq = self.last_seq
         st = self.state
         cp = st.control_points()
-        for part, shape in self._moving_parts(st.face_now(), cp):
+        for part, shape in (self._moving_parts(st.face_now(), cp) if parts else ()):
             self._send_part(part, shape, client, slot=f"part:{part.name}")
         lengths = {st.rig.zipper(k).label: z for k, z in st.zippers.lengths.items()}
         self.page.binary({"t": "cp", "seq": seq, "version": self.version, "lengths": lengths},

@@ -65,6 +65,7 @@ class EditorState:
         #: The AU being built in the AU editor (None: none); its test zipper moves the face.
         self.draft = None
         self._molded = (None, face)
+        self._molded_rig = (None, face.rig)
         self._drafted = (None, None, None)  # (draft, molded face, rig with the draft)
 
     # -- the face --------------------------------------------------------------------
@@ -83,6 +84,20 @@ class EditorState:
         if self._molded[0] != key:
             self._molded = (key, self.face.with_mask(self.molder.molded_patch()))
         return self._molded[1]
+
+    def rig_now(self):
+        """The rig on the molder's current mask, without the face's parts: what a drag
+        of the molder needs per move (the parts, re-made on the new mask, follow at its
+        release; making them takes ~1 s with the mouth's teeth and lips)."""
+        rest = self.molder.rest
+        if np.array_equal(rest, self.rig.mask.control_points):
+            return self.face.rig
+        key = rest.tobytes()
+        if self._molded_rig[0] != key:
+            from dataclasses import replace
+
+            self._molded_rig = (key, replace(self.face.rig, mask=self.molder.molded_patch()))
+        return self._molded_rig[1]
 
     def shown_pose(self) -> dict:
         """The pose the face shows: the zippers' lengths with muted (or not soloed) AUs at 0."""
@@ -110,7 +125,7 @@ class EditorState:
             shown = {k: z for k, z in self.shown_pose().items() if k[0] != self.draft.name}
             shown.update({k: self.draft.test for k in rig.action_unit(self.draft.name).keys()})
             return rig.control_points(shown)
-        return self.face_now().rig.control_points(self.shown_pose() if pose is None else pose)
+        return self.rig_now().control_points(self.shown_pose() if pose is None else pose)
 
     def shape(self, pose=None):
         """Every part's shape (:class:`facerender.face.FaceShape`) of the molded face for

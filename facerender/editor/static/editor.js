@@ -108,7 +108,7 @@ function sendDrag() {
   view.setDragging(true);
   drag.seq += 1;
   drag.inflight = { seq: drag.seq, t: drag.lastPending, t0: drag.firstPending, sent: performance.now() };
-  send({ t: { mold: "mdrag", aim: "au_ddrag" }[drag.mode] || "drag", px: drag.pending, seq: drag.seq });
+  send({ t: drag.sendAs, px: drag.pending, seq: drag.seq });
   drag.pending = null;
 }
 function flushDrag() {
@@ -152,7 +152,9 @@ canvas.addEventListener("pointermove", (e) => {
     const now = performance.now();
     perf.dispatch.push(now - e.timeStamp);
     if (!drag.pending) drag.firstPending = now;
-    drag.pending = p; drag.lastPending = now;
+    // The move's message is named now: its send may wait for an answer until after the
+    // release, when drag.mode is gone (a slow answer must not turn a mold into a zipper drag).
+    drag.pending = p; drag.lastPending = now; drag.sendAs = { mold: "mdrag", aim: "au_ddrag" }[drag.mode] || "drag";
     sendDrag();
   } else if (drag.mode === "orbit") {
     orbit.theta -= dx * 0.3; orbit.phi = Math.max(-89, Math.min(89, orbit.phi + dy * 0.3));

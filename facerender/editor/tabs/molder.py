@@ -45,7 +45,7 @@ class MolderTab:
         camera, size, _ = self._drag
         o, d = ray(camera, msg.pixel("px", size), size)
         self.state.molder.drag(o, d)
-        self.drawing.pose_changed(seq)
+        self.drawing.pose_changed(seq, parts=False)  # the release re-makes the parts
 
     def release(self, msg, client) -> None:
         if self._drag is None:
