@@ -27,7 +27,7 @@ from pathlib import Path
 from .errors import InputError
 
 __all__ = ["temp_name", "atomic_path", "write_text", "write_bytes", "clean_stale", "PARTIAL_SUFFIX",
-           "output_folder", "output_file", "FolderLock", "LOCK_NAME"]
+           "output_folder", "output_file", "FolderLock", "LOCK_NAME", "as_write_error"]
 
 #: Every temporary file ends so; :func:`clean_stale` matches ``.*<PARTIAL_SUFFIX>``.
 PARTIAL_SUFFIX = ".partial"
@@ -69,9 +69,37 @@ def atomic_path(path: str | Path, mkdir: bool = True):
         if exc.filename is None or str(exc.filename) == str(tmp):
             exc.filename = str(path)
         raise
+    except Exception as exc:  # a library's own error for a full disk (OpenEXR, usd-core)
+        err = as_write_error(exc, path)
+        if err is None:
+            raise
+        raise err from None
     finally:
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()
+
+
+#: What a library that reports a failed write as its own exception type (OpenEXR's and
+#: usd-core's RuntimeError) says for each errno a full or read-only disk gives.
+_WRITE_FAILURES = {e: os.strerror(e) for e in (errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS)}
+
+
+def as_write_error(exc: BaseException, path: str | Path) -> OSError | None:
+    """The OSError a library's write failure stands for (``No space left on device`` in
+    its message), naming ``path``; None when ``exc`` is not one.
+
+    >>> as_write_error(RuntimeError("Failed to write pixel data ... No space left on device."), "a.exr")
+    OSError(28, 'No space left on device')
+    >>> as_write_error(RuntimeError("bad channel"), "a.exr") is None
+    True
+    """
+    if isinstance(exc, OSError):
+        return exc
+    text = str(exc)
+    for code, reason in _WRITE_FAILURES.items():
+        if reason in text:
+            return OSError(code, reason, str(path))
+    return None
 
 
 def write_text(path: str | Path, text: str, encoding: str = "utf-8") -> Path:

@@ -17,8 +17,6 @@ import time
 import numpy as np
 import pytest
 
-from facerender.files.rig import load_rig
-
 from facerender.cli import main as cli_main
 from facerender.files.rig import load_rig
 from facerender.paths import data_dir
@@ -211,6 +209,16 @@ class TestScripts:
                                          "(ASCII letters, digits and _, at most 32), got '²'")
 
 
+    def test_unicode_digit_as_placeholder(self, data, capsys, tmp_path):
+        # The thesis' four-line head: its "1" placeholder was any word, "²" included.
+        au = data / "rig" / "au12" / "au12.au"
+        au.write_text(au.read_text().replace("1\n", "²\n", 1))
+        for argv in (["validate", au], ["pose", "12", "--out", tmp_path / "a.obj", *rig(data)]):
+            rc, said = run(capsys, *argv)
+            assert rc == 2 and said.endswith(f"{au}:1: expected the AU number placeholder (an integer such as 12) "
+                                             "or an AU name (ASCII letters, digits and _, at most 32), got '²'")
+
+
 @pytest.mark.parametrize("kind", ["fifo", "dev-zero"])
 def test_validate_fifo_or_device_returns_at_once(tmp_path, kind):
     """Was: ``validate`` on /dev/zero or a FIFO named .au or .spl never returned."""
@@ -309,14 +317,20 @@ class TestOutput:
         yield mnt
         subprocess.run(["umount", str(mnt)], check=True)
 
-    def check_full(self, p, out, some=True):
+    def check_full(self, p, out, some=True, suffix=".obj"):
         assert p.returncode == 1 and "Traceback" not in p.stderr
-        assert len(p.stderr.strip().splitlines()) == 1, p.stderr
+        said = [line for line in p.stderr.strip().splitlines() if not line.startswith("facerender: variant ")]
+        assert len(said) == 1, p.stderr  # one line (besides the Mitsuba variant a render names)
         assert "(the files written before are complete)" in p.stderr
-        meshes = sorted(out.glob("frame_*.obj"))
-        assert bool(meshes) == some and not list(out.glob(".*partial"))
-        faces = {m.read_text().count("\nf ") for m in meshes}  # every file there is whole
-        assert len(faces) == some and all(m.read_text().endswith("\n") for m in meshes)
+        files = sorted(out.glob(f"frame_*{suffix}"))
+        assert bool(files) == some and not list(out.rglob(".*partial"))
+        if suffix == ".obj":
+            faces = {m.read_text().count("\nf ") for m in files}  # every file there is whole
+            assert len(faces) == some and all(m.read_text().endswith("\n") for m in files)
+        else:
+            from facerender.render.exr import read_exr
+
+            assert all(np.isfinite(read_exr(f)[0]).all() for f in files)  # every EXR there reads whole
 
     def test_disk_full(self, small_disk, data):
         """Was: exit 1 with two chained tracebacks."""
@@ -325,6 +339,15 @@ class TestOutput:
                            capture_output=True, text=True, timeout=120)
         self.check_full(p, small_disk)
         assert "No space left on device" in p.stderr
+
+    @pytest.mark.slow
+    def test_disk_full_exr(self, small_disk, data):
+        """Was: OpenEXR's RuntimeError for the full disk, exit 1 as an internal error."""
+        p = subprocess.run([sys.executable, "-m", "facerender", "render", str(data / "scripts" / "demo.scr"),
+                            "--res", "512x512", "--spp", "1", "--density", "400", "--no-preview",
+                            "--out", str(small_disk), "--quiet"], capture_output=True, text=True, timeout=300)
+        self.check_full(p, small_disk, suffix=".exr")
+        assert re.search(r"cannot write \S+frame_\d{4}.exr: No space left on device", p.stderr), p.stderr
 
     def test_file_size_limit(self, tmp_path, data):
         # Without a small disk to fill: the same write error from RLIMIT_FSIZE (EFBIG); it

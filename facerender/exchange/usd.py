@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import as_write_error
 from ..errors import InputError
 from .asset import METERS_PER_UNIT, Asset, Material
 from .textures import write_png
@@ -231,7 +232,10 @@ def write_usd(path, asset: Asset) -> Path:
         layer = Sdf.Layer.CreateNew(str(layer_path))
         stage = Usd.Stage.Open(layer)
         _author(stage, asset, texture_paths)
-        layer.Save()
+        try:
+            layer.Save()
+        except Exception as exc:  # usd-core's Tf error for a full disk: the OSError it is
+            raise (as_write_error(exc, path) or exc) from None
         del stage, layer
         if suffix == ".usdz":
             package = tmp / path.name

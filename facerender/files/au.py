@@ -10,7 +10,8 @@ The A.2.1 grammar has a five-line head::
 
 The files Appendix A.2.2 prints (and that we ship in data/rig/) have a four-line head,
 ``1`` / ``r g b`` / ``zipmax`` / ``num_aff``: the "1" is a placeholder for the AU number
-("Fill in the Action Unit number") and there is no symmetry line. Both are read; the
+("Fill in the Action Unit number", checked as the five-line head's first value is, then
+unused) and there is no symmetry line. Both are read; the
 full five-line head is written. For a four-line head the AU name comes from the file
 name (``au12.au`` -> ``AU12``) and the symmetry is OFF, as section 5.3 sets it for AU2.
 
@@ -115,18 +116,11 @@ def read_au(path: str | Path, grid: tuple[int, int] = THESIS_GRID) -> ActionUnit
     tok = Tokens(path, "AU file")
     cache: dict[Path, object] = {}
     if _five_line_head(tok):
-        nxt = tok.peek()
-        if nxt is not None and is_integer(nxt[0]):
-            name = f"AU{tok.int('the AU number', 1, MAX_AU_NUMBER)}"
-        else:
-            name, line = tok.word("the AU number")
-            if not _AU_NAME.fullmatch(name):
-                raise tok.error(f"expected the AU number (an integer such as 12) or an AU name (ASCII letters, "
-                                f"digits and _, at most 32), got {shorten(name)}", line)
+        name = _au_name(tok, "the AU number")
         color = _color(tok)
         symmetry = Symmetry(tok.int("symmetry (OFF = 0, ON = 1, MEDIAL = 2)", 0, 2))
     else:
-        tok.word("the AU number placeholder")
+        _au_name(tok, "the AU number placeholder")  # read as the five-line head's, then unused
         name = _name_from_file(path)
         color = _color(tok)
         symmetry = Symmetry.OFF
@@ -137,6 +131,19 @@ def read_au(path: str | Path, grid: tuple[int, int] = THESIS_GRID) -> ActionUnit
         zippers.append(_read_side(tok, path, side, zipmax, num_aff, grid, cache))
     tok.expect_end("AU file (the right side is complete)" if len(zippers) == 2 else "AU file")
     return ActionUnit(name, color, zipmax, symmetry, tuple(zippers))
+
+
+def _au_name(tok: Tokens, what: str) -> str:
+    """The head's first value: an AU number (1..MAX_AU_NUMBER, ``12`` -> ``"AU12"``) or
+    an AU name (ASCII letters, digits and ``_``)."""
+    nxt = tok.peek()
+    if nxt is not None and is_integer(nxt[0]):
+        return f"AU{tok.int(what, 1, MAX_AU_NUMBER)}"
+    name, line = tok.word(what)
+    if not _AU_NAME.fullmatch(name):
+        raise tok.error(f"expected {what} (an integer such as 12) or an AU name (ASCII letters, "
+                        f"digits and _, at most 32), got {shorten(name)}", line)
+    return name
 
 
 def _color(tok: Tokens) -> tuple:

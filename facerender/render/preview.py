@@ -16,7 +16,26 @@ import numpy as np
 from ..atomic import atomic_path, temp_name
 from ..color import DEFAULT_VIEW, display8, save_image, to_srgb8, write_png
 
-__all__ = ["to_srgb8", "write_png", "contact_sheet", "write_mp4", "PreviewSink"]
+__all__ = ["to_srgb8", "write_png", "contact_sheet", "write_mp4", "PreviewSink", "frame_pngs"]
+
+
+def frame_pngs(folder) -> list[Path]:
+    """The ``frame_NNNN.png`` files in ``folder`` in frame order (by number: a script of
+    more than 10^4 frames names ``frame_10000`` after ``frame_9999``, which a sort by
+    name would put first).
+
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> for k in (10000, 9999, 2):
+    ...     _ = (d / f"frame_{k:04d}.png").write_bytes(b"")
+    >>> [p.name for p in frame_pngs(d)]
+    ['frame_0002.png', 'frame_9999.png', 'frame_10000.png']
+    """
+    def number(p: Path) -> tuple:
+        digits = p.stem[len("frame_"):]
+        return (0, int(digits), p.name) if digits.isascii() and digits.isdigit() else (1, 0, p.name)
+
+    return sorted(Path(folder).glob("frame_*.png"), key=number)
 
 
 def contact_sheet(pngs, path, columns: int | None = None, thumb: int = 160) -> Path | None:
@@ -149,7 +168,7 @@ class PreviewSink:
 
     def finish(self) -> None:
         """Write ``contact_sheet.png`` and ``preview.mp4``."""
-        pngs = sorted(self.dir.glob("frame_*.png"))
+        pngs = frame_pngs(self.dir)
         complete = self.stream and len(self.thumbs) == len(pngs) and self._writer is not None
         if self._writer is not None:
             self._writer.close()
