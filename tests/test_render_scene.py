@@ -2,6 +2,8 @@
 a string or 0 for fov, a string for max_depth, a NaN or zero camera direction, NaN or
 inf radiance were tracebacks or exit 0)."""
 
+import re
+
 import pytest
 
 from facerender.cli import main as cli_main
@@ -65,3 +67,46 @@ def test_not_toml_has_a_line(tmp_path):
 
 def test_bundled_scenes_pass():
     assert load_scene("studio").name == "studio" and load_scene("facs").name == "facs"
+
+
+# The film look (scenes/studio.toml): the lens, the skin's material, the HDR environment.
+FILM = (scenes_dir() / "studio.toml").read_text()
+ENV = '[environment]\ntype = "studio"\nscale = 0.6\n'
+PATCH = "[environment.patch.key]\ndirection = [-0.6, -0.6, 0.5]\nradiance = [5.0, 4.6, 4.1]\n"
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("focal_length = 85.0", "focal_length = 0", "focal_length: expected a number in [1, 2000], got 0"),
+    ("sensor_width = 24.89", 'sensor_width = "s35"', "sensor_width: expected a finite number, got 's35'"),
+    ("mask_unit_mm = 94.0", "mask_unit_mm = nan", "mask_unit_mm: expected a finite number, got nan"),
+    ('material = "film"', 'material = "wax"', "material: expected one of 'facephong', 'film', got 'wax'"),
+    ("scale = 0.6", "scale = 1e308", "scale: expected a number in [0, 10000], got 1e308"),
+    (ENV, ENV + "patch = 3\n", "environment.patch: expected tables [environment.patch.NAME], got 3"),
+    (ENV, ENV + PATCH.replace("[-0.6, -0.6, 0.5]", "[0, 0, 0]"),
+     "direction: expected a direction (at least 1e-06 long), got [0, 0, 0]"),
+    (ENV, ENV + PATCH.replace("[-0.6, -0.6, 0.5]", '["a", "b", "c"]'),
+     "direction: expected a list of 3 finite numbers, got ['a', 'b', 'c']"),
+    (ENV, ENV + PATCH.replace("[5.0, 4.6, 4.1]", "[nan, 4.6, 4.1]"),
+     "radiance: expected a list of 3 finite numbers, got [nan, 4.6, 4.1]"),
+    (ENV, ENV + PATCH.replace("[5.0, 4.6, 4.1]", "[-5.0, 4.6, 4.1]"),
+     "radiance: expected 3 numbers in [0, 10000], got [-5.0, 4.6, 4.1]"),
+    (ENV, ENV + PATCH + "aspect = 0\n", "aspect: expected a number in (0, 100], got 0"),
+    (ENV, ENV + PATCH + "size = nan\n", "size: expected a finite number, got nan"),
+    (ENV, ENV + PATCH + "colour = 2\n",
+     "environment.patch.key: unknown key(s) ['colour']; expected some of ['aspect', 'direction', 'radiance', 'size']"),
+], ids=["focal0", "sensor-str", "unit-nan", "material", "env-scale", "patch-int", "patch-zero-dir", "patch-str-dir",
+        "patch-nan-radiance", "patch-negative-radiance", "patch-aspect0", "patch-size-nan", "patch-unknown-key"])
+def test_film_keys_at_their_line(tmp_path, old, new, message):
+    """Was (the environment's patches): an int for ``patch`` a traceback, strings for a
+    direction validated and then a traceback, a zero direction, NaN, negative radiance or
+    a zero aspect exit 0 with a black or negative image; the lines were not named."""
+    assert old in FILM
+    p = tmp_path / "s.toml"
+    p.write_text(FILM.replace(old, new, 1))
+    with pytest.raises(InputError) as caught:
+        load_scene(p)
+    # The edited line: of the key the message names (an unknown key's own), or the header.
+    key = re.search(r"unknown key\(s\) \['(\w+)'", message)
+    key = key.group(1) if key else message.split(":")[0]
+    bad = next(line for line in new.splitlines() if line.startswith(f"{key.rpartition('.')[2]} =") or line == f"[{key}]")
+    assert (caught.value.line, caught.value.message) == (line_of(bad, p), message)

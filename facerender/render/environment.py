@@ -30,8 +30,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InputError
-
 __all__ = ["STUDIO", "studio_map", "pixel_directions", "environment_dict", "check_environment"]
 
 #: The default studio: patch name -> (direction, angular radius deg, aspect (height/width), radiance).
@@ -91,20 +89,34 @@ def studio_map(height: int = 256, patches: dict | None = None, room: dict | None
     return img.astype(np.float32)
 
 
-def check_environment(table: dict, path) -> None:
-    """InputError unless ``[environment]`` is well formed (a scene file's)."""
-    kind = table.get("type", "studio")
-    if kind != "studio":
-        raise InputError(f"environment.type must be 'studio' (the procedural studio), got {kind!r}", path)
-    scale = table.get("scale", 1.0)
-    if not (isinstance(scale, (int, float)) and 0 <= scale < 1e4):
-        raise InputError(f"environment.scale must be a number in [0, 1e4), got {scale!r}", path)
-    for name, p in table.get("patch", {}).items():
-        ok = (isinstance(p, dict) and len(p.get("direction", [])) == 3 and len(p.get("radiance", [])) == 3
-              and isinstance(p.get("size", 20.0), (int, float)) and 0 < p.get("size", 20.0) < 90)
-        if not ok:
-            raise InputError(f"environment.patch.{name} needs direction = [x, y, z], radiance = [r, g, b] and "
-                             f"size in (0, 90) degrees", path)
+#: The keys of an ``[environment.patch.NAME]`` table.
+PATCH_KEYS = ("direction", "size", "aspect", "radiance")
+
+
+def check_environment(f, table: dict, line: int | None) -> None:
+    """InputError at its line unless ``[environment]`` (header on ``line`` of the scene
+    file ``f``, a :class:`facerender.files.tomlfile.TomlFile`) is well formed: ``type``
+    ``"studio"``, ``scale`` in [0, 1e4] and each ``patch.NAME`` a table of a direction (at
+    least 1e-6 long), an angular ``size`` in (0, 90] degrees, an ``aspect`` in (0, 100]
+    and a ``radiance`` of three numbers in [0, MAX_RADIANCE] (so the map is finite)."""
+    from .scene import MAX_RADIANCE
+
+    f.string(table, "type", line, choices=("studio",), default="studio")
+    f.number(table, "scale", line, 0.0, 1e4, default=1.0)
+    patches = table.get("patch", {})
+    if not isinstance(patches, dict):
+        raise f.error(f"environment.patch: expected tables [environment.patch.NAME], got {patches!r}"[:200],
+                      f.key_line("patch", line))
+    for name, p in patches.items():
+        where = f"environment.patch.{name}"
+        pl = f.table_line(where) or f.key_line(name, f.table_line("environment.patch")) or line
+        if not isinstance(p, dict):
+            raise f.error(f"{where}: expected a table of {', '.join(PATCH_KEYS)}, got {p!r}"[:200], pl)
+        f.check_keys(p, PATCH_KEYS, where, pl)
+        f.vector(p, "direction", pl, direction=True)
+        f.vector(p, "radiance", pl, lo=0.0, bound=MAX_RADIANCE)
+        f.number(p, "size", pl, 0.0, 90.0, open_lo=True, default=20.0)
+        f.number(p, "aspect", pl, 0.0, 100.0, open_lo=True, default=1.0)
 
 
 def environment_dict(table: dict, height: int = 256) -> dict:

@@ -176,9 +176,7 @@ def _check(f: TomlFile) -> None:
     if env is not None:
         from .environment import check_environment
 
-        f.string(env, "type", envl, choices=("studio",), default="studio")
-        f.number(env, "scale", envl, 0.0, 1e4, default=1.0)
-        check_environment(env, f.path)
+        check_environment(f, env, envl)
 
 
 def fit_camera(spec: SceneSpec, bounds: np.ndarray, aspect: float = 1.0) -> Camera:
