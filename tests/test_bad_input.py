@@ -157,6 +157,18 @@ class TestMuscles:
             rc, said = run(capsys, *argv)
             assert rc == 2 and f"{mus}:1: expected a non-zero muscle direction (at least 1e-06 long)" in said
 
+    def test_hinge_validated_with_its_au(self, data, capsys, tmp_path):
+        """Was: a hinge's rate of 3000 degrees validated alone (no zipmax to bound its turn),
+        then every command refused it: validate reads it again in the .au that names it."""
+        hinge = data / "rig" / "au26" / "AU26_0.hinge"
+        lines = hinge.read_text().splitlines()
+        lines[3] = "3000"
+        hinge.write_text("\n".join(lines) + "\n")
+        want = f"{hinge}:4: expected |rate| * zipmax <= 90.0 degrees, got 450"
+        for argv in (["validate", hinge], ["pose", "26", "--out", tmp_path / "a.obj", *rig(data)]):
+            rc, said = run(capsys, *argv)
+            assert rc == 2 and said.endswith(want), said
+
     def test_reach_bounded(self, data, capsys):
         # Each value in range, too far together: zipmax 2, lmax 2, mobility 100 moves a
         # point 200 mask units.

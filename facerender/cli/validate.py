@@ -2,7 +2,8 @@
 
 Each file goes through exactly the reader every command uses, so "ok" means every
 command accepts it: a .spl is read with its trimming curves checked (the skin's
-:func:`~facerender.skin.trim.check_trims`), a .file loads the whole rig, and a .scr, a
+:func:`~facerender.skin.trim.check_trims`), a .file loads the whole rig, a .mus or
+.hinge is read again as part of each .au beside it that names it, and a .scr, a
 timeline or an AU track is checked against the rig it would play on (``--rig``, default
 the bundled one). A .toml is a scene (it has ``[camera]``), a FACS timeline (``fps``,
 ``[[event]]``), a stimulus design (``[factors]``, checked against its rig) or a
@@ -76,14 +77,15 @@ def read_any(path: Path, rig_path: Path | None = None, source_fps: float | None 
         from ..files.au import read_au
 
         return read_au(path)
-    if suffix == ".mus":
+    if suffix in (".mus", ".hinge"):
+        from ..files.au import read_au
+        from ..files.hinge import read_hinge
         from ..files.mus import read_mus
 
-        return read_mus(path)
-    if suffix == ".hinge":
-        from ..files.hinge import read_hinge
-
-        return read_hinge(path)
+        affector = (read_mus if suffix == ".mus" else read_hinge)(path)
+        for au in _aus_naming(path):  # what the file may hold depends on its AU (zipmax, reach)
+            read_au(au)
+        return affector
     if suffix == ".file":
         from ..files.rig import load_rig
 
@@ -94,6 +96,25 @@ def read_any(path: Path, rig_path: Path | None = None, source_fps: float | None 
 
         return read_script(path, load_rig(rig_path))
     raise InputError(f"unknown file type {shorten(path.suffix)}; expected one of {', '.join(SUFFIXES)}", path)
+
+
+def _aus_naming(path: Path) -> list[Path]:
+    """The .au files beside ``path`` that name it (a muscle or hinge file is read as part
+    of its AU: a hinge's turn is bounded by the AU's zipmax, a muscle's mobility by what
+    its zipper may move)."""
+    from ..limits import MAX_INPUT_BYTES
+
+    found = []
+    for au in sorted(path.parent.glob("*.au")):
+        try:
+            if not au.is_file() or au.stat().st_size > MAX_INPUT_BYTES:
+                continue
+            words = au.read_text(encoding="utf-8", errors="replace").split()
+        except OSError:
+            continue
+        if any(Path(w).name == path.name for w in words):
+            found.append(au)
+    return found
 
 
 def run(args) -> int:
