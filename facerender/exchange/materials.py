@@ -16,7 +16,8 @@ import warnings
 
 import numpy as np
 
-from ..render.materials import CAVITY_ALBEDO, MOUTH, SKIN, eye_texture, iris_degrees
+from ..render.materials import (BROW_ALBEDO, CARUNCLE_ALBEDO, CAVITY_ALBEDO, LASH_ALBEDO, MOUTH, SKIN, eye_texture,
+                                iris_degrees)
 from ..render.phong import phong_to_beckmann
 from ..color import to_srgb8
 from .asset import Material
@@ -40,12 +41,15 @@ def phong_roughness(exponent: float) -> float:
 
 
 def material_for(name: str, shape=None) -> Material:
-    """The PBR material for a part's material name (``"skin"``, ``"eye"``, ``"cavity"``).
+    """The PBR material for a part's material name (``"skin"``, ``"lid"``, ``"tear"``,
+    ``"eye"``, ``"cavity"``, ``"caruncle"``, ``"brow"``, ``"lash"`` and the mouth's).
 
     ``shape``: the part's shape (an eye's sphere sets the iris' angular size).
     """
-    if name == "skin":
+    if name in ("skin", "lid", "tear"):  # the lids are skin, the tear line wet skin
         return Material(name, tuple(SKIN["kd"]), phong_roughness(SKIN["exponent"]))
+    if name in ("brow", "lash"):
+        return Material(name, BROW_ALBEDO if name == "brow" else LASH_ALBEDO, 0.5)
     if name == "eye":
         rows, cols = EYE_TEXTURE_SIZE
         radius = getattr(shape, "radius", None)
@@ -55,6 +59,8 @@ def material_for(name: str, shape=None) -> Material:
         return Material(name, (1.0, 1.0, 1.0), _EYE_ROUGHNESS, base_color_texture=image)
     if name == "cavity":
         return Material(name, CAVITY_ALBEDO, 1.0)
+    if name == "caruncle":
+        return Material(name, CARUNCLE_ALBEDO, 0.2)
     if name in MOUTH:
         return Material(name, tuple(MOUTH[name]["kd"]), phong_roughness(MOUTH[name]["exponent"]))
     warnings.warn(f"no PBR look for material {name!r}: exported grey", stacklevel=2)

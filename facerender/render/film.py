@@ -138,18 +138,17 @@ def _lobes(albedo, spec=1.0, sharp=0.25) -> dict:
 
 
 #: material name -> builder(scene spec, shape, variant) for the film look's other parts,
-#: under the names the face-parts issue gives them (lids, lips, teeth, gums, tongue,
-#: brows and lashes): measured-looking colours (linear Rec.709) and roughness; enamel's
-#: IOR 1.54, hair keratin's 1.55. A material not named here keeps its
-#: :data:`facerender.render.materials.MATERIALS` builder.
+#: under the names the face-parts issue gives them (lids, lips, teeth, gums, tongue):
+#: measured-looking colours (linear Rec.709) and roughness; enamel's IOR 1.54. A material
+#: not named here keeps its :data:`facerender.render.materials.MATERIALS` builder: the
+#: brows and lashes are curves on Mitsuba's hair BSDF in every look (one hair model;
+#: its pigments, :data:`~facerender.render.materials.BROW_PIGMENT`, set their colour).
 FILM_MATERIALS: dict = {
     "lid": _film((0.60, 0.40, 0.34), 0.40),
     "lip": _film((0.47, 0.20, 0.20), 0.25),
     "teeth": _film((0.80, 0.76, 0.66), 0.15, 1.54),
     "gums": _film((0.55, 0.22, 0.24), 0.20),
     "tongue": _film((0.55, 0.25, 0.26), 0.35),
-    "brow": _film((0.06, 0.04, 0.03), 0.30, 1.55),
-    "lash": _film((0.03, 0.02, 0.02), 0.30, 1.55),
 }
 
 
