@@ -134,9 +134,10 @@ BLUR_STILL_SHARE = 0.15
 DEPTH_ATOL = 0.02
 # Denoised at DENOISE_SPP against the raw frame at 8x the samples (96x96, studio, 1+2):
 # FLIP to a DENOISE_REF_SPP reference, at most this share of raw's: the claim itself.
-# Measured: denoised 4 spp 0.0505, raw 32 spp 0.0535 (x0.94), raw 4 spp 0.1003; the 576-spp
-# reference is 0.0067 from a 4096-spp one, against which the three read 0.0505 / 0.0537 /
-# 0.1005: its own noise is not the floor. The pipeline renders 32 spp with the independent
+# Measured: denoised 4 spp 0.0500, raw 32 spp 0.0524 (x0.95), raw 4 spp 0.0988 (with the
+# brows and lashes). Before them the 576-spp reference was 0.0067 from a 4096-spp one,
+# against which the three read as against it (0.0505 / 0.0537 / 0.1005 both ways, to
+# 0.0002): its own noise is not the floor. The pipeline renders 32 spp with the independent
 # sampler (not a square: scene.sampler_dict); against stratified 64 spp (0.018) 8 spp
 # denoised (0.040) loses at this size, and at 64x64 4 vs 32 does too (0.061 / 0.055):
 # OIDN's floor on pixels this large is the pore and wrinkle texture it smooths away.
