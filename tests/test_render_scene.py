@@ -79,7 +79,7 @@ PATCH = "[environment.patch.key]\ndirection = [-0.6, -0.6, 0.5]\nradiance = [5.0
     ("focal_length = 85.0", "focal_length = 0", "focal_length: expected a number in [1, 2000], got 0"),
     ("sensor_width = 24.89", 'sensor_width = "s35"', "sensor_width: expected a finite number, got 's35'"),
     ("mask_unit_mm = 94.0", "mask_unit_mm = nan", "mask_unit_mm: expected a finite number, got nan"),
-    ('material = "film"', 'material = "wax"', "material: expected one of 'facephong', 'film', got 'wax'"),
+    ('material = "film"', 'material = "wax"', "material: expected one of 'facephong', 'film', 'sss', got 'wax'"),
     ("scale = 0.6", "scale = 1e308", "scale: expected a number in [0, 10000], got 1e308"),
     (ENV, ENV + "patch = 3\n", "environment.patch: expected tables [environment.patch.NAME], got 3"),
     (ENV, ENV + PATCH.replace("[-0.6, -0.6, 0.5]", "[0, 0, 0]"),
