@@ -169,6 +169,23 @@ class TestMuscles:
             rc, said = run(capsys, *argv)
             assert rc == 2 and said.endswith(want), said
 
+    def test_hinges_of_one_joint_validated_in_the_rig(self, data, capsys, tmp_path):
+        """Was (bench_fuzz): AU27's jaw hinge moved off AU26's axis validated (alone and in
+        its .au), then every command refused the rig, in a message naming no file."""
+        hinge = data / "rig" / "au27" / "AU27_0.hinge"
+        lines = hinge.read_text().splitlines()
+        assert lines[1] == "-0.8 1.2 -0.4"
+        lines[1] = "-0.8 1.2 65"
+        hinge.write_text("\n".join(lines) + "\n")
+        names = data / "rig" / "face.file"
+        want = (f"{names}:{line_no(names, 'au27/au27.au')}: AU27: hinges of joint 'jaw' must share one axis (as "
+                "AU26's, through [-0.8, 1.2, -0.4] along [1.0, 0.0, 0.0]); its hinge's runs from [-0.8, 1.2, 65.0] "
+                "to [0.8, 1.2, -0.4]")
+        for argv in (["validate", hinge, *rig(data)], ["validate", hinge.with_name("au27.au"), *rig(data)],
+                     ["pose", "27", "--out", tmp_path / "a.obj", *rig(data)]):
+            rc, said = run(capsys, *argv)
+            assert rc == 2 and said.endswith(want), said
+
     def test_reach_bounded(self, data, capsys):
         # Each value in range, too far together: zipmax 2, lmax 2, mobility 100 moves a
         # point 200 mask units.
@@ -203,6 +220,21 @@ class TestScripts:
         assert rc == 0 and sorted(p.name for p in (tmp_path / "m").iterdir()) == [
             "frame_9999998.obj", "frame_9999999.obj"]
         assert time.perf_counter() - t < 30  # a bound on a hang, not a timing: 10^7 poses take minutes
+
+    def test_previews_of_two_frames_of_ten_million(self, tmp_path):
+        """Was (the last note of round one): the previews' streaming check built
+        range(count): two frames of a 10^7-frame script held 400 MB of ints."""
+        import tracemalloc
+
+        from facerender.render.preview import PreviewSink
+
+        tracemalloc.start()
+        sink = PreviewSink(tmp_path, [9_999_998, 9_999_999], 10_000_000)
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        assert not sink.stream and peak < 1_000_000  # bytes; a list of 10^7 ints is ~400 MB
+        whole = PreviewSink(tmp_path, range(3), 3)
+        assert whole.stream
 
     @pytest.mark.parametrize("token", ["²", "١٢"])
     def test_unicode_digit_as_au(self, data, capsys, token):

@@ -3,7 +3,8 @@
 Each file goes through exactly the reader every command uses, so "ok" means every
 command accepts it: a .spl is read with its trimming curves checked (the skin's
 :func:`~facerender.skin.trim.check_trims`), a .file loads the whole rig, a .mus or
-.hinge is read again as part of each .au beside it that names it, and a .scr, a
+.hinge is read again as part of each .au beside it that names it (and an AU in the rig
+that lists it: ``--rig``, default the bundled one), and a .scr, a
 timeline or an AU track is checked against the rig it would play on (``--rig``, default
 the bundled one). A .toml is a scene (it has ``[camera]``), a FACS timeline (``fps``,
 ``[[event]]``), a stimulus design (``[factors]``, checked against its rig) or a
@@ -76,15 +77,20 @@ def read_any(path: Path, rig_path: Path | None = None, source_fps: float | None 
     if suffix == ".au":
         from ..files.au import read_au
 
-        return read_au(path)
+        au = read_au(path)
+        _in_its_rig(path, rig_path)
+        return au
     if suffix in (".mus", ".hinge"):
         from ..files.au import read_au
         from ..files.hinge import read_hinge
         from ..files.mus import read_mus
 
         affector = (read_mus if suffix == ".mus" else read_hinge)(path)
-        for au in _aus_naming(path):  # what the file may hold depends on its AU (zipmax, reach)
+        aus = _aus_naming(path)
+        for au in aus:  # what the file may hold depends on its AU (zipmax, reach)
             read_au(au)
+        for au in aus[:1]:
+            _in_its_rig(au, rig_path)
         return affector
     if suffix == ".file":
         from ..files.rig import load_rig
@@ -115,6 +121,24 @@ def _aus_naming(path: Path) -> list[Path]:
         if any(Path(w).name == path.name for w in words):
             found.append(au)
     return found
+
+
+def _in_its_rig(au: Path, rig_path: Path | None) -> None:
+    """Load the rig (``--rig``, default the bundled one) when it lists ``au``: what only
+    the whole rig shows (the hinges of two AUs on one joint must share its axis) is
+    checked too. A rig that does not list it, or whose name file is unreadable (that is
+    the name file's error, which ``validate`` of it reports), is left alone."""
+    from ..files.names import read_names
+    from ..files.rig import load_rig
+    from ..paths import default_rig
+
+    rig = Path(rig_path) if rig_path is not None else default_rig()
+    try:
+        listed = {p.resolve() for p in read_names(rig).au_paths()}
+    except (InputError, OSError):
+        return
+    if au.resolve() in listed:
+        load_rig(rig)
 
 
 def run(args) -> int:

@@ -49,7 +49,15 @@ def load_rig(namefile: str | Path | None = None, rule: str = DEFAULT_RULE) -> Ri
             line = names.lines[i] if i < len(names.lines) else None
             raise InputError(f"{au.name} is defined twice, in {seen[au.name]} and {p}", path, line)
         seen[au.name] = p
-    return Rig(mask, tuple(action_units), path, rule)
+    try:
+        return Rig(mask, tuple(action_units), path, rule)
+    except InputError as exc:  # what only the whole rig shows (two AUs' hinges on one joint)
+        if exc.path is not None:
+            raise
+        # At the name file's line of the AU the message names first, else the name file.
+        at = [names.lines[i] for i, au in enumerate(action_units)
+              if exc.message.startswith(f"{au.name}:") and i < len(names.lines)]
+        raise InputError(exc.message, path, at[0] if at else None) from None
 
 
 def save_au(au, namefile: str | Path) -> Path:

@@ -147,6 +147,7 @@ class DenseRig:
         rest = np.asarray(mask.control_points, dtype=np.float64).reshape(-1, 3)
         aff_zip, lmin, lmax, vec, hinges = [], [], [], [], []
         joints: dict = {}
+        first: dict = {}  # joint -> the AU that gave its axis
         for au in action_units:
             for side, zipper in enumerate(au.zippers):
                 for aff in zipper.affectors:
@@ -158,7 +159,7 @@ class DenseRig:
                     for mus in aff.muscles:
                         if isinstance(mus, Hinge):  # bone: turned after the pulls
                             hinges.append((a, index[(au.name, side)], mus))
-                            _add_joint(joints, au.name, mus, a)
+                            _add_joint(joints, au.name, mus, a, first)
                     try:
                         steps = aff.unit_displacements(mask.control_points)  # muscles, sphincters
                     except ValueError as exc:
@@ -224,16 +225,23 @@ class DenseRig:
         )
 
 
-def _add_joint(joints: dict, au_name: str, hinge: Hinge, affector: int) -> None:
+def _add_joint(joints: dict, au_name: str, hinge: Hinge, affector: int, first: dict | None = None) -> None:
+    """Add ``hinge`` (of AU ``au_name``) to its joint; ``first`` records which AU gave
+    each joint its axis (for the message when another's differs)."""
     pivot, axis = np.asarray(hinge.a), hinge.axis
     if hinge.joint in joints:
         p0, k0, _ = joints[hinge.joint]
         # one axis: parallel, and the pivot on it
         off = pivot - p0
         if abs(abs(k0 @ axis) - 1.0) > 1e-9 or np.linalg.norm(off - k0 * (k0 @ off)) > 1e-9:
-            raise InputError(f"{au_name}: hinges of joint {hinge.joint!r} must share one axis")
+            given = f" (as {first[hinge.joint]}'s, through {np.round(p0, 6).tolist()} along " \
+                    f"{np.round(k0, 6).tolist()})" if first and hinge.joint in first else ""
+            raise InputError(f"{au_name}: hinges of joint {hinge.joint!r} must share one axis{given}; its hinge's "
+                             f"runs from {list(hinge.a)} to {list(hinge.b)}")
     else:
         joints[hinge.joint] = (pivot, axis, [])
+        if first is not None:
+            first[hinge.joint] = au_name
     sign = 1.0 if joints[hinge.joint][1] @ axis > 0 else -1.0
     joints[hinge.joint][2].append((affector, sign * np.radians(hinge.rate)))
 
