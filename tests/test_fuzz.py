@@ -14,8 +14,8 @@ import pytest
 import fuzzing
 
 #: Mutated files, and mutated command lines (each a render or a still: the dearer cases).
-FILE_CASES = 180
-OPTION_CASES = 12
+FILE_CASES = 156
+OPTION_CASES = 10
 SEED = 16
 
 

@@ -73,7 +73,9 @@ def read_any(path: Path, rig_path: Path | None = None, source_fps: float | None 
     if suffix == ".spl":
         from ..files.spl import read_spl
 
-        return read_spl(path)
+        mask = read_spl(path)
+        _in_its_rig(path, rig_path)
+        return mask
     if suffix == ".au":
         from ..files.au import read_au
 
@@ -124,9 +126,9 @@ def _aus_naming(path: Path) -> list[Path]:
 
 
 def _in_its_rig(au: Path, rig_path: Path | None) -> None:
-    """Load the rig (``--rig``, default the bundled one) when it lists ``au``: what only
-    the whole rig shows (the hinges of two AUs on one joint must share its axis) is
-    checked too. A rig that does not list it, or whose name file is unreadable (that is
+    """Load the rig (``--rig``, default the bundled one) when it lists ``au`` (an AU file,
+    or the mask): what only the whole rig shows (the hinges of two AUs on one joint must
+    share its axis; the AUs' points in the mask's grid) is checked too. A rig that does not list it, or whose name file is unreadable (that is
     the name file's error, which ``validate`` of it reports), is left alone."""
     from ..files.names import read_names
     from ..files.rig import load_rig
@@ -134,7 +136,8 @@ def _in_its_rig(au: Path, rig_path: Path | None) -> None:
 
     rig = Path(rig_path) if rig_path is not None else default_rig()
     try:
-        listed = {p.resolve() for p in read_names(rig).au_paths()}
+        names = read_names(rig)
+        listed = {p.resolve() for p in (*names.au_paths(), names.patch_path())}
     except (InputError, OSError):
         return
     if au.resolve() in listed:
