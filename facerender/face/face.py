@@ -8,8 +8,9 @@ or places the eyes on its own.
 >>> from facerender.files.rig import load_rig
 >>> face = Face(load_rig(), density=2000)
 >>> [p.name for p in face.parts]  # doctest: +NORMALIZE_WHITESPACE
-['skin', 'eye_l', 'eye_r', 'lid_l', 'lid_r', 'teeth_upper', 'teeth_lower', 'gums_upper', 'gums_lower',
- 'tongue', 'lips', 'cavity_mouth', 'ala_l', 'ala_r']
+['skin', 'eye_l', 'eye_r', 'lid_l', 'lid_r', 'caruncle_l', 'caruncle_r', 'tearline_l', 'tearline_r',
+ 'lashes_upper_l', 'lashes_lower_l', 'lashes_upper_r', 'lashes_lower_r', 'brow_l', 'brow_r',
+ 'teeth_upper', 'teeth_lower', 'gums_upper', 'gums_lower', 'tongue', 'lips', 'cavity_mouth', 'ala_l', 'ala_r']
 >>> shape = face.shape("12")
 >>> shape["skin"].positions.shape[1], shape["eye_l"].radius > 0
 (3, True)
@@ -30,9 +31,10 @@ from ..muscles.model import key_text
 from .geometry import bounds_of, check_part
 from .parts import Frame, Part, SkinPart, cavity_parts
 from .parts.eyes import EyePart
+from .parts.hair import BrowPart, LashPart
+from .parts.lids import CarunclePart, LidPart, TearPart
 from .parts.mouth import mouth_parts
 from .parts.nose import ala_parts
-from .parts.lids import LidPart
 
 __all__ = ["Face", "FaceShape", "default_parts"]
 
@@ -75,19 +77,24 @@ class FaceShape:
 def default_parts(rig, density: int | None = None) -> list[Part]:
     """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
     eye the mask seats (turned by the rig's gaze AUs), the lids in each eye's opening
-    (moved by its lid AUs), the mouth (teeth, gums, tongue, lips and the cavity behind
-    them) and the nostrils' alar rims when the mask has them, and a dark cup behind every
-    other opening."""
+    (moved by its lid AUs) with the caruncle in its inner corner, the tear line and the
+    lashes, the brows (on a mask of the thesis' 12 x 16 grid, whose rows and columns say
+    where a brow is), the mouth (teeth, gums, tongue, lips and the cavity behind them) and
+    the nostrils' alar rims when the mask has them, and a dark cup behind every other
+    opening."""
     skin = SkinPart(rig.mask, density)
     holes = {h.name for h in rig.mask.holes}
     eyes = [EyePart.for_rig(g, rig) for g in rig.mask.eyes]
     lids = [LidPart.for_rig(rig.mask, g, rig) for g in rig.mask.eyes if g.name in holes]
+    lashes = [LashPart(lid, which) for lid in lids for which in ("upper", "lower")]
+    corners = [*(CarunclePart(lid) for lid in lids), *(TearPart(lid) for lid in lids)]
+    brows = [BrowPart(rig.mask, side) for side in (0, 1)] if rig.mask.shape == (12, 16) else []
     mouth = mouth_parts(rig.mask)
     alae = ala_parts(rig.mask)
     closed = {"mouth"} if mouth else set()
     closed |= {a.hole.name for a in alae}
     cavities = [c for c in cavity_parts(rig.mask) if c.hole not in closed]
-    return [skin, *eyes, *lids, *mouth, *alae, *cavities]
+    return [skin, *eyes, *lids, *corners, *lashes, *brows, *mouth, *alae, *cavities]
 
 
 class Face:
