@@ -297,6 +297,13 @@ class TestMessages:
         rc, said = run(capsys, "validate", mus)
         assert rc == 2 and len(said) < 300 and said.endswith("(20000000 characters)")
 
+    def test_huge_toml_string_is_one_short_line(self, tmp_path, capsys):
+        """Was (bench_fuzz): a stimulus design's ``res = "aaa..."`` of 20 kB quoted whole."""
+        design = tmp_path / "d.toml"
+        design.write_text('res = "' + "a" * 20_000 + '"\n')
+        rc, said = run(capsys, "validate", design)
+        assert rc == 2 and len(said) < 300 and said.endswith("(20002 characters)"), said
+
     def test_not_utf8_has_a_line(self, data, capsys):
         scr = data / "scripts" / "demo.scr"
         raw = scr.read_bytes().replace(b"0 AU2 0.0 0.258", b"0 AU2 0.0 0.25\xff8", 1)

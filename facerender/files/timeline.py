@@ -41,7 +41,7 @@ from ..errors import InputError
 from ..limits import MAX_FPS, MAX_FRAMES
 from ..timing import BLINK, BLINK_AU, LOOK, POSED, AUEvent, EventTimeline, LookEvent, Phases, timeline_frames
 from .tokens import number_text
-from .tomlfile import TomlFile
+from .tomlfile import TomlFile, shown
 
 __all__ = ["read_timeline", "parse_au_name", "parse_intensity"]
 
@@ -120,7 +120,7 @@ def read_timeline(path: str | Path) -> EventTimeline:
         intensity = parse_intensity(table.get("intensity", "E"))
         if intensity is None:
             raise f.error(f"intensity: expected a letter A-E or a fraction of zipmax in (0, 1], "
-                          f"got {table['intensity']!r}", f.key_line("intensity", line))
+                          f"got {shown(table['intensity'])}", f.key_line("intensity", line))
         start = f.number(table, "start", line, 0, 1e6)
         t1, t2, t3 = _envelope(f, table, line, au, start, BLINK if au == BLINK_AU else POSED, given)
         try:

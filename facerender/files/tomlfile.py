@@ -18,11 +18,11 @@ from ..errors import InputError, shorten
 from ..limits import MAX_COORDINATE, MIN_DIRECTION
 from .tokens import number_text, read_input, split_lines
 
-__all__ = ["TomlFile"]
+__all__ = ["TomlFile", "shown"]
 
 
-def _shown(value) -> str:
-    """A TOML value for a message: its repr, shortened."""
+def shown(value) -> str:
+    """A TOML value for a message: its repr, shortened (a 20 kB string is one short line)."""
     text = repr(value)
     return text if len(text) <= 60 else shorten(text)
 
@@ -103,7 +103,7 @@ class TomlFile:
         v = table[key]
         kline = self.key_line(key, line)
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise self.error(f"{key}: expected a finite number, got {_shown(v)}", kline)
+            raise self.error(f"{key}: expected a finite number, got {shown(v)}", kline)
         if v < lo or v > hi or (open_lo and v == lo):
             left = "(" if open_lo else "["
             raise self.error(f"{key}: expected a number in {left}{number_text(lo)}, {number_text(hi)}], "
@@ -124,7 +124,7 @@ class TomlFile:
         low = -bound if lo is None else lo
         if not (isinstance(v, list) and len(v) == n and all(
                 not isinstance(x, bool) and isinstance(x, (int, float)) and math.isfinite(x) for x in v)):
-            raise self.error(f"{key}: expected a list of {n} finite numbers, got {_shown(v)}", kline)
+            raise self.error(f"{key}: expected a list of {n} finite numbers, got {shown(v)}", kline)
         if any(x < low or x > bound for x in v):
             raise self.error(f"{key}: expected {n} numbers in [{number_text(low)}, {number_text(bound)}], "
                              f"got {self.given(key, kline, v)}", kline)
@@ -140,7 +140,7 @@ class TomlFile:
             m = re.match(rf"^\s*{re.escape(key)}\s*=\s*(.*?)\s*(#.*)?$", self._lines[line - 1])
             if m and m.group(1):
                 return m.group(1) if len(m.group(1)) <= 40 else shorten(m.group(1))
-        return _shown(value)
+        return shown(value)
 
     def integer(self, table: dict, key: str, line: int | None, lo: int = 0, hi: int | None = None,
                 default=None) -> int:
@@ -151,7 +151,7 @@ class TomlFile:
         v = table[key]
         if isinstance(v, bool) or not isinstance(v, int) or v < lo or (hi is not None and v > hi):
             span = f">= {lo}" if hi is None else f"in [{lo}, {hi}]"
-            raise self.error(f"{key}: expected an integer {span}, got {_shown(v)}", self.key_line(key, line))
+            raise self.error(f"{key}: expected an integer {span}, got {shown(v)}", self.key_line(key, line))
         return v
 
     def string(self, table: dict, key: str, line: int | None, choices=None, default=None) -> str:
@@ -162,7 +162,7 @@ class TomlFile:
         v = table[key]
         if not isinstance(v, str) or not v.strip() or (choices is not None and v not in choices):
             want = f"one of {', '.join(map(repr, choices))}" if choices is not None else "a non-empty string"
-            raise self.error(f"{key}: expected {want}, got {_shown(v)}", self.key_line(key, line))
+            raise self.error(f"{key}: expected {want}, got {shown(v)}", self.key_line(key, line))
         return v.strip()
 
     def items(self, table: dict, key: str, line: int | None, kinds=(str,)) -> list:
@@ -171,6 +171,6 @@ class TomlFile:
         v = v if isinstance(v, list) else [v]
         if not v or any(isinstance(x, bool) or not isinstance(x, kinds) for x in v):
             names = " or ".join(k.__name__ for k in kinds)
-            raise self.error(f"{key}: expected a non-empty list of {names}, got {_shown(table.get(key))}",
+            raise self.error(f"{key}: expected a non-empty list of {names}, got {shown(table.get(key))}",
                              self.key_line(key, line))
         return v

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..errors import InputError, shorten
+from ..files.tomlfile import shown
 from ..paths import data_dir
 
 __all__ = ["Case", "Manifest", "read_manifest", "golden_path", "resolve_path", "with_changes", "DEFAULTS"]
@@ -125,23 +126,23 @@ def _settings(table: dict, path: Path, line, base: Path) -> dict:
         if key in table:
             v = table[key]
             lo = 1 if key == "spp" else 0
-            _check(isinstance(v, int) and not isinstance(v, bool) and v >= lo, path, line, f"{key}: expected an integer >= {lo}, got {v!r}")
+            _check(isinstance(v, int) and not isinstance(v, bool) and v >= lo, path, line, f"{key}: expected an integer >= {lo}, got {shown(v)}")
             out[key] = v
     for key in ("flip_max", "delta_e_max"):
         if key in table:
             v = table[key]
-            _check(isinstance(v, (int, float)) and not isinstance(v, bool) and v >= 0, path, line, f"{key}: expected a number >= 0, got {v!r}")
+            _check(isinstance(v, (int, float)) and not isinstance(v, bool) and v >= 0, path, line, f"{key}: expected a number >= 0, got {shown(v)}")
             out[key] = float(v)
     if "res" in table:
         out["res"] = _res(table["res"], path, line)
     if "scene" in table:
         v = table["scene"]
-        _check(isinstance(v, str) and v, path, line, f"scene: expected a scene name or file, got {v!r}")
+        _check(isinstance(v, str) and v, path, line, f"scene: expected a scene name or file, got {shown(v)}")
         # A name ("facs") stays a name; anything that looks like a file is resolved here.
         out["scene"] = str(resolve_path(v, base)) if ("/" in v or v.endswith(".toml")) else v
     if "rig" in table:
         v = table["rig"]
-        _check(isinstance(v, str) and v, path, line, f"rig: expected a name file (.file), got {v!r}")
+        _check(isinstance(v, str) and v, path, line, f"rig: expected a name file (.file), got {shown(v)}")
         out["rig"] = resolve_path(v, base)
     return out
 

@@ -47,7 +47,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..files.timeline import parse_au_name
-from ..files.tomlfile import TomlFile
+from ..files.tomlfile import TomlFile, shown
 from ..limits import MAX_SPP
 from ..skin.tessellate import MAX_DENSITY
 from ..muscles.facs import INTENSITY, parse_terms
@@ -153,7 +153,7 @@ def _expressions(f: TomlFile, table: dict, line) -> list[tuple[str, str, str]]:
         for v in f.items(table, "aus", line, (int, str)):
             name = parse_au_name(v)
             if name is None:
-                raise f.error(f"aus: expected AU numbers such as 12, got {v!r}", f.key_line("aus", line))
+                raise f.error(f"aus: expected AU numbers such as 12, got {shown(v)}", f.key_line("aus", line))
             out.append((name.lower(), name[2:], "aus"))
     if "facs" in table:
         for v in f.items(table, "facs", line):
@@ -165,7 +165,7 @@ def _expressions(f: TomlFile, table: dict, line) -> list[tuple[str, str, str]]:
     if "emotions" in table:
         for v in f.items(table, "emotions", line):
             if v.lower() not in PROTOTYPES:
-                raise f.error(f"emotions: unknown emotion {v!r}; expected one of {', '.join(PROTOTYPES)}",
+                raise f.error(f"emotions: unknown emotion {shown(v)}; expected one of {', '.join(PROTOTYPES)}",
                               f.key_line("emotions", line))
             out.append((v.lower(), PROTOTYPES[v.lower()], "emotions"))
     if not out:
@@ -178,13 +178,13 @@ def _views(f, table, line) -> list[View]:
     for v in f.items(table, "views", line, (int, float, str)) if "views" in table else ["front"]:
         if isinstance(v, str):
             if v not in VIEWS:
-                raise f.error(f"views: expected {', '.join(VIEWS)} or a yaw in degrees, got {v!r}",
+                raise f.error(f"views: expected {', '.join(VIEWS)} or a yaw in degrees, got {shown(v)}",
                               f.key_line("views", line))
             out.append(View(v, VIEWS[v]))
         elif -90 <= v <= 90:
             out.append(View(f"yaw{v:g}", float(v)))
         else:
-            raise f.error(f"views: a yaw must be in [-90, 90] degrees, got {v!r}", f.key_line("views", line))
+            raise f.error(f"views: a yaw must be in [-90, 90] degrees, got {shown(v)}", f.key_line("views", line))
     return out
 
 
@@ -237,7 +237,9 @@ def read_design(path: str | Path) -> Design:
     res = [res, res] if isinstance(res, int) and not isinstance(res, bool) else res
     if not (isinstance(res, list) and len(res) == 2 and all(isinstance(v, int) and not isinstance(v, bool)
                                                              and 1 <= v <= 16384 for v in res)):
-        raise f.error(f"res: expected WIDTH or [WIDTH, HEIGHT] in pixels, got {data.get('res')!r}", f.key_line("res"))
+        line = f.key_line("res")
+        raise f.error(f"res: expected WIDTH or [WIDTH, HEIGHT] in pixels, got {f.given('res', line, data.get('res'))}",
+                      line)
     spp = f.integer(data, "spp", None, 1, MAX_SPP, default=64)
     seed = f.integer(data, "seed", None, 0, 2**32 - 1, default=0)
     density = f.integer(data, "density", None, 100, MAX_DENSITY, default=0) or None
@@ -255,11 +257,11 @@ def read_design(path: str | Path) -> Design:
     letters = [v.upper() for v in f.items(table, "intensities", line)] if "intensities" in table else ["E"]
     bad = [v for v in letters if v not in INTENSITY]
     if bad:
-        raise f.error(f"intensities: expected letters A-E, got {bad[0]!r}", f.key_line("intensities", line))
+        raise f.error(f"intensities: expected letters A-E, got {shown(bad[0])}", f.key_line("intensities", line))
     sides = f.items(table, "sides", line) if "sides" in table else ["both"]
     bad = [v for v in sides if v not in ("L", "R", "both")]
     if bad:
-        raise f.error(f"sides: expected L, R or both, got {bad[0]!r}", f.key_line("sides", line))
+        raise f.error(f"sides: expected L, R or both, got {shown(bad[0])}", f.key_line("sides", line))
     views = _views(f, table, line)
     scenes = f.items(table, "scenes", line) if "scenes" in table else ["facs"]
     scenes = [str((base / s).resolve()) if s.endswith(".toml") else s for s in scenes]
@@ -267,7 +269,7 @@ def read_design(path: str | Path) -> Design:
     kinds = f.items(table, "kinds", line) if "kinds" in table else ["still"]
     bad = [v for v in kinds if v not in ("still", "clip")]
     if bad:
-        raise f.error(f"kinds: expected still or clip, got {bad[0]!r}", f.key_line("kinds", line))
+        raise f.error(f"kinds: expected still or clip, got {shown(bad[0])}", f.key_line("kinds", line))
     count = math.prod(map(len, (expressions, letters, sides, views, scenes, identities, kinds)))
     if count > MAX_CELLS:
         raise f.error(f"the factors cross into {count} cells; a design has at most {MAX_CELLS}", line)
