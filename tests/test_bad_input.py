@@ -13,6 +13,7 @@ import shutil
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -300,7 +301,8 @@ class TestMessages:
     def test_huge_toml_string_is_one_short_line(self, tmp_path, capsys):
         """Was (bench_fuzz): a stimulus design's ``res = "aaa..."`` of 20 kB quoted whole."""
         design = tmp_path / "d.toml"
-        design.write_text('res = "' + "a" * 20_000 + '"\n')
+        text = (Path(__file__).parent / "data" / "fuzz" / "design.toml").read_text()
+        design.write_text(re.sub(r"(?m)^res = .*$", 'res = "' + "a" * 20_000 + '"', text, count=1))
         rc, said = run(capsys, "validate", design)
         assert rc == 2 and len(said) < 300 and said.endswith("(20002 characters)"), said
 
