@@ -155,9 +155,16 @@ def test_no_scheduler_is_one_line(tmp_path):
     assert "cannot reach the Dask scheduler at tcp://127.0.0.1:9" in run.stderr
 
 
+#: The demo script's frames: the Ctrl-C test renders all of them, so the signal always lands
+#: while frames remain (at 24 tiny frames a quick machine could finish before it arrived).
+DEMO_FRAMES = 97
+
+
 def test_ctrl_c_cancels_cleanly(tmp_path):
     out = tmp_path / "out"
-    proc = subprocess.Popen([*FACERENDER, "render", str(SCRIPT), "--out", str(out), *OPTIONS, "--workers", "1"],
+    options = [*OPTIONS]
+    options[options.index("--frames") + 1] = f"0:{DEMO_FRAMES - 1}"
+    proc = subprocess.Popen([*FACERENDER, "render", str(SCRIPT), "--out", str(out), *options, "--workers", "1"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     wait_for_frames(out, proc)
     workers = spawned_workers(proc.pid)
@@ -165,7 +172,7 @@ def test_ctrl_c_cancels_cleanly(tmp_path):
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and "interrupted" in err, err
-    assert len(frames_in(out)) < FRAMES
+    assert len(frames_in(out)) < DEMO_FRAMES
     assert not list(out.glob(".*partial*"))
     for p in frames_in(out):  # every file there is whole
         rgba, header, _ = read_exr(p)
