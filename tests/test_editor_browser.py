@@ -48,11 +48,19 @@ def page(editor):
 
 
 def settle(page, editor):
-    """Wait until the page has drawn the server's latest control points."""
-    time.sleep(0.15)
-    v = editor.drawing.version
-    wait_for(lambda: page.evaluate("window.__editor.drawn") > 0 and v == editor.drawing.version, what="the page")
-    time.sleep(0.15)
+    """Wait until the page has drawn the server's latest control points and shown its
+    latest state (the boxes, the mode): the page echoes the version of each it took."""
+
+    def caught_up():
+        cp, shown = page.evaluate("[window.__editor.cpVersion, window.__editor.stateVersion]")
+        return (cp, shown) if (cp, shown) == (editor.drawing.version, editor.view_version) else None
+
+    # twice, a moment apart, with nothing new between: the server has stopped sending too
+    while True:
+        first = wait_for(caught_up, what="the page to show the server's latest control points and state")
+        time.sleep(0.2)
+        if caught_up() == first:
+            return
 
 
 def marker(page, editor, label):
@@ -108,6 +116,7 @@ def test_the_overlap_point_dragged_along_au4_moves_au4(editor, page):
     aim = np.array(screen_point(page, st.rig.marker(("AU4", 0), 0.1)))
     mouse_drag(page, overlap, overlap + (aim - a4_rest))
     wait_for(lambda: st.zippers.lengths[("AU4", 0)] > 0.03, what="AU4 to move")
+    settle(page, editor)  # the drag released and answered: the undo below takes all of it
     assert st.zippers.lengths[("AU1", 0)] == 0.0
     page.keyboard.press("Control+z")
     wait_for(lambda: st.zippers.lengths[("AU4", 0)] == 0.0, what="undo")
@@ -163,6 +172,7 @@ def test_a_key_moved_on_the_timeline_changes_the_saved_script(editor, page):
     page.wait_for_function("window.__editor.state().keys.length === 1", timeout=15000)
     mouse_drag(page, (x(10), y), (x(18), y), steps=8)
     wait_for(lambda: st.keyframes.keys[0].frame != 10, what="the key to move")
+    settle(page, editor)  # the whole drag answered, not its first step
     moved = st.keyframes.keys[0].frame
     assert 16 <= moved <= 20
     page.get_by_role("tab", name="Keys").click()

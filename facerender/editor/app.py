@@ -63,6 +63,7 @@ class EditorApp:
         page = Page(self._send)
         self.page = page
         self.drawing = Drawing(state, page)
+        self.view_version = 0  # counts the state views sent; the page echoes the last it showed
         self.view_tab = ViewTab(home_camera(state.face.rest_bounds()), page)
         self.player = Player(self.lock)
         self.zippers_tab = ZippersTab(state, self.drawing, self.view_tab, page)
@@ -157,7 +158,9 @@ class EditorApp:
         return out
 
     def send_view(self, client=None) -> None:
-        self.page.json(self.view(), client=client, slot="state")
+        with self.lock:
+            self.view_version += 1
+            self.page.json({**self.view(), "version": self.view_version}, client=client, slot="state")
 
     # -- pages -----------------------------------------------------------------------
     def hello(self) -> dict:

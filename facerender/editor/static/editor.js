@@ -18,7 +18,7 @@ window.__panelShow = () => { if (state) { panel.show(state); timeline.show(state
 let state = null, hello = null;
 
 // The bench and the tests read this.
-const perf = window.__editor = { latency: [], latencyFirst: [], trace: [], dispatch: [], drawn: 0, state: () => state, view, connected: false,
+const perf = window.__editor = { latency: [], latencyFirst: [], trace: [], dispatch: [], drawn: 0, cpVersion: 0, stateVersion: 0, state: () => state, view, connected: false,
   bench: new URLSearchParams(location.search).has("bench") };
 
 // -- the camera: on a sphere about the target (thesis 4.3, Scamera) -----------------------
@@ -71,7 +71,7 @@ ws.onmessage = (ev) => {
     if (head.t === "cp") {
       const got = performance.now();
       if (hello) view.lengths = head.lengths;
-      view.setControlPoints(a.cp);
+      view.setControlPoints(a.cp); perf.cpVersion = head.version;
       const mine = head.seq != null && head.seq === drag.inflight?.seq;
       view.draw(perf.bench && mine, !mine);
       if (mine) perf.trace.push([got - drag.inflight.sent, performance.now() - got]);
@@ -93,7 +93,7 @@ ws.onmessage = (ev) => {
   } else if (m.t === "state") {
     state = m; view.pickedPoint = m.point_selected; view.setLengths(m.lengths, m.spread, hello.reach);
     view.setMode(m.molder || m.au_mode, panel.xray); view.setDraft(m.au_mode ? m.draft : null);
-    panel.show(m); timeline.show(m); redraw();
+    panel.show(m); timeline.show(m); redraw(); perf.stateVersion = m.version;
   } else if (m.t === "note") panel.note(m.text, m.level, m.field);
   else if (m.t === "camera") setCamera(m);
   else if (m.t === "part") { view.setPart(m, {}); redraw(); }
