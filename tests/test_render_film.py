@@ -180,3 +180,59 @@ def test_environment_patches_where_mitsuba_looks(mitsuba_variant):
         got = radiance(direction)
         assert np.allclose(got, np.asarray(rgb) + np.asarray(ROOM["horizon"]), rtol=0.1), (name, got)
     assert radiance([0, 0, -1]).mean() < radiance([0, 0, 1]).mean()
+
+
+@pytest.fixture(scope="module")
+def look(rig, mitsuba_variant):
+    from facerender.face import Face
+    from facerender.render.film import FilmLook
+    from facerender.render.scene import load_scene
+
+    return FilmLook(load_scene("facs"), Face(rig, 3000), mitsuba_variant, 256)
+
+
+class TestContinuedSkin:
+    """Parts that continue the skin (the lids in the eye openings) take the skin's colour
+    beside their seam: a lid in a colour of its own drew a raised brow's stretched lid as
+    a pale oval."""
+
+    @staticmethod
+    def diffuse(bsdf: dict) -> np.ndarray:
+        lobe = bsdf["material"]["broad"]["diffuse_reflectance"]
+        return np.asarray(lobe["value"], float)
+
+    def test_a_lid_is_the_colour_of_the_skin_round_its_opening(self, look):
+        from facerender.render.film import DIFFUSE_GAIN
+
+        face = look.face
+        skin = face.shape(None)["skin"]
+        for lid in (p for p in face.parts if p.material == "lid"):
+            seam = lid.skin_seam(skin)
+            # the skin's own colour at the rim, read through the texture's (u, v) -> texel
+            uv = np.asarray(skin.uv)[seam]
+            h, w = look.maps.oil.shape
+            texel = np.floor(uv[:, ::-1] * [h, w]).astype(int).clip(0, [h - 1, w - 1])
+            want = look.maps.albedo[texel[:, 0], texel[:, 1]].mean(axis=0) * DIFFUSE_GAIN
+            got = self.diffuse(look.bsdf(lid, face.shape(None)[lid.name]))
+            np.testing.assert_allclose(got, want, atol=1e-6)
+            # the rim runs through the under-eye zone: darker and bluer than the base skin
+            from facerender.render.skin_maps import BASE_ALBEDO
+
+            assert got[2] / got[0] > BASE_ALBEDO[2] / BASE_ALBEDO[0]
+
+    def test_the_seam_colour_reads_the_maps_the_right_way_up(self, look):
+        """A part whose seam were the mouth's rim would be lip-coloured (the maps' rows
+        are v, their columns u)."""
+        from facerender.face.parts.base import Part
+        from facerender.face.parts.rim import hole_loop
+        from facerender.render.skin_maps import LIP_ALBEDO
+
+        mouth = next(h for h in look.face.mask.holes if h.name == "mouth")
+
+        class OnTheMouth(Part):
+            def skin_seam(self, skin):
+                return hole_loop(np.asarray(skin.uv), np.asarray(skin.faces), mouth)
+
+        albedo, _ = look.seam_colour(OnTheMouth())
+        np.testing.assert_allclose(albedo, LIP_ALBEDO, atol=0.03)
+        assert look.seam_colour(Part()) is None

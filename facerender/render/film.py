@@ -143,8 +143,10 @@ def _lobes(albedo, spec=1.0, sharp=0.25) -> dict:
 #: not named here keeps its :data:`facerender.render.materials.MATERIALS` builder: the
 #: brows and lashes are curves on Mitsuba's hair BSDF in every look (one hair model;
 #: its pigments, :data:`~facerender.render.materials.BROW_PIGMENT`, set their colour).
+#: The lids' colour where no skin seam gives one (:meth:`FilmLook.seam_colour`).
+FILM_LID_ALBEDO = (0.60, 0.40, 0.34)
 FILM_MATERIALS: dict = {
-    "lid": _film((0.60, 0.40, 0.34), 0.40),
+    "lid": _film(FILM_LID_ALBEDO, 0.40),
     "lip": _film((0.47, 0.20, 0.20), 0.25),
     "teeth": _film((0.80, 0.76, 0.66), 0.15, 1.54),
     "gums": _film((0.55, 0.22, 0.24), 0.20),
@@ -202,12 +204,40 @@ class FilmLook:
             return sss_bsdf(self.maps, img)
         if part.material == "skin" and self.skin in ("film", "sss"):
             if part.name != "skin":  # skin beyond the mask (the head): its own (u, v), no zones
-                return {"type": "twosided", "material": _lobes(np.clip(np.asarray(BASE) * DIFFUSE_GAIN, 0, 0.95))}
+                return self._continued_skin(part, BASE)
             img, _ = self.wrinkles.normal_map(self.face.pose(None))
             return film_skin_bsdf(self.maps, img)
+        if self.skin in ("film", "sss") and part.material == "lid":
+            return self._continued_skin(part, FILM_LID_ALBEDO)
         if self.skin in ("film", "sss") and part.material in FILM_MATERIALS:
             return FILM_MATERIALS[part.material](self.spec, shape, self.variant)
         return part_bsdf(part.material, self.spec, shape, self.variant)
+
+    def seam_colour(self, part) -> tuple | None:
+        """(albedo (3,), oil) of the skin's maps along the seam where ``part`` continues
+        the skin (:meth:`~facerender.face.parts.Part.skin_seam`: a lid's rim, the head's
+        border), averaged; None for a part that does not meet the skin. Such a part has
+        its own (u, v), so it cannot read the maps; one colour, the skin's beside it, keeps
+        the seam from showing as a change of colour (a lid in the film look's own constant
+        colour drew every raised brow's stretched lid as a pale oval)."""
+        skin = self.face.shape(None)["skin"]
+        seam = part.skin_seam(skin)
+        if seam is None or len(seam) == 0:
+            return None
+        uv = np.asarray(skin.uv, np.float64)[seam]
+        h, w = self.maps.oil.shape
+        # the maps' texel (row, column) = (v, u) (surface_grid's texel centres)
+        row = np.clip((uv[:, 1] * h).astype(int), 0, h - 1)
+        col = np.clip((uv[:, 0] * w).astype(int), 0, w - 1)
+        return self.maps.albedo[row, col].mean(axis=0), float(self.maps.oil[row, col].mean())
+
+    def _continued_skin(self, part, fallback) -> dict:
+        """A part that continues the skin (a lid, the head) in the skin's lobes, coloured
+        as the skin beside it (:meth:`seam_colour`), else ``fallback``'s colour."""
+        seam = self.seam_colour(part)
+        albedo, oil = (np.asarray(fallback, np.float64), 0.25) if seam is None else seam
+        return {"type": "twosided", "material": _lobes(np.clip(albedo * DIFFUSE_GAIN, 0, 0.95), 0.55 + 0.45 * oil,
+                                                       0.10 + 0.30 * oil)}
 
     def medium(self, part) -> dict | None:
         """The interior medium dict of a shelled part (``sss``), else None."""

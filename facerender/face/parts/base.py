@@ -74,6 +74,13 @@ class Part:
         parts that hang on the mask's geometry recompute it, others return ``self``."""
         return self
 
+    def skin_seam(self, skin) -> np.ndarray | None:
+        """The skin vertices (indices into the skin :class:`MeshShape` ``skin``) along
+        which this part continues the skin (a lid's rim in its opening, the head's border
+        loop), or None for a part that does not meet the skin. A look colours such a part
+        as the skin is coloured there, so the seam does not show as a change of colour."""
+        return None
+
     def for_screen(self, pixels_per_unit: float) -> "Part":
         """This part tessellated for a screen scale (pixels per mask unit); parts whose
         geometry does not depend on it return ``self``."""

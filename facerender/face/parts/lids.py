@@ -211,6 +211,10 @@ class LidPart(Part):
             self._topology = (skin.faces, self.setup(np.asarray(skin.uv), np.asarray(skin.faces)))
         return self._topology[1]
 
+    def skin_seam(self, skin) -> np.ndarray:
+        """The skin's edge round this eye's opening: the lid's outer ring."""
+        return hole_loop(np.asarray(skin.uv), np.asarray(skin.faces), self.hole)
+
     # -- per frame ---------------------------------------------------------------------
     def state(self, pose) -> LidState:
         return self.drive.lid_state(pose)
