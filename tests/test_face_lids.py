@@ -14,7 +14,7 @@ from facerender.files.rig import load_rig
 from facerender.muscles.facs import INTENSITY
 from facerender.face.geometry import point_triangle_distance
 from raycast import first_triangle_hit, sphere_hit, triangles_in_cone, triangles_near
-from tolerances import IRIS_VISIBLE_MIN, LID_FOLD_MAX_SHARE, LID_STILL_DEG, SEAM_ATOL
+from tolerances import IRIS_VISIBLE_MIN, LID_FOLD_MAX_SHARE, LID_SEAM_MEDIAN_DEG, LID_SEAM_P90_DEG, LID_STILL_DEG, SEAM_ATOL
 
 DENSITY = 3000
 #: The row of a lid's margin tip (the middle of its edge's half circle).
@@ -242,6 +242,30 @@ class TestSeam:
             ring = {tuple(sorted(e)) for e in np.stack([np.arange(len(loop)), np.roll(np.arange(len(loop)), -1)], 1)}
             lid_edges = {tuple(sorted(e)) for f in lid.faces for e in ((f[0], f[1]), (f[1], f[2]), (f[2], f[0]))}
             assert ring <= lid_edges
+
+    @pytest.mark.parametrize("expr", ["neutral", "1+2", "surprise", "4"])
+    def test_the_lid_leaves_the_skin_along_its_surface(self, face, expr):
+        """Across the seam the lid runs on in the skin's tangent plane (near the rim it is
+        the skin's own patch under the opening), so the seam does not show as an edge,
+        even when a brow raise drags the rim far up: the angle between the lid's first
+        step off the rim and the skin's tangent plane, over every rim vertex (the corners,
+        where the columns converge, are the top tenth). Measured: median 0.4-3.5 and
+        90th percentile 4-14 degrees; with the lid's own profile it was 10 and 27 at 1+2."""
+        shape = face.shape(expr)
+        skin = shape["skin"]
+        angles = []
+        for eye in ("l", "r"):
+            part = face.part(f"lid_{eye}")
+            loop = part._topology[1]["loop"]  # the lid's columns, in its order
+            K = len(loop)
+            P = np.asarray(shape[f"lid_{eye}"].positions, np.float64).reshape(-1, K, 3)
+            step = P[1] - P[0]
+            step /= np.linalg.norm(step, axis=1, keepdims=True)
+            n = np.asarray(skin.normals, np.float64)[loop]
+            angles.append(np.degrees(np.arcsin(np.clip(np.abs((step * n).sum(axis=1)), 0.0, 1.0))))
+        a = np.concatenate(angles)
+        assert np.median(a) <= LID_SEAM_MEDIAN_DEG and np.percentile(a, 90) <= LID_SEAM_P90_DEG, \
+            (expr, np.median(a), np.percentile(a, 90))
 
     @pytest.mark.parametrize("expr, most", [("neutral", 0), ("12", 0), ("5+63", LID_FOLD_MAX_SHARE),
                                             ("43+64", LID_FOLD_MAX_SHARE), ("4+42", LID_FOLD_MAX_SHARE),

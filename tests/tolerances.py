@@ -119,6 +119,11 @@ LID_STILL_DEG = 0.5
 # With the brows raised (1+2) the opening's inner corner rides up the globe and a few
 # lid triangles there fold: at most this share (measured 3 of 1,500 at density 3000).
 LID_FOLD_MAX_SHARE = 0.01
+# The lid's first step off the rim against the skin's tangent plane, degrees: median and
+# 90th percentile over the rim (measured at most 3.5 and 14 at 1+2, surprise; the lid's
+# own profile gave 10 and 27 there).
+LID_SEAM_MEDIAN_DEG = 5.0
+LID_SEAM_P90_DEG = 16.0
 # Gaze angles against their wanted values (degrees; float arithmetic on a few numbers).
 GAZE_ATOL_DEG = 1e-6
 

@@ -56,6 +56,9 @@ CARUNCLE_HEIGHT = 0.005
 TEAR_REACH, TEAR_BULGE = 1.5, 0.0015
 #: How much of the skin rim's movement at the corners the canthi follow.
 CANTHUS_FOLLOW = 0.5
+#: How far toward the opening's centre (in the skin's (u, v)) the front's last row reads
+#: the skin patch under the opening (:meth:`LidPart.shape`).
+UNDERLAY_REACH = 0.5
 #: The front's end tangents, as a fraction of its span (cubic Hermite, :meth:`LidPart._front`).
 FRONT_TANGENT = 1.0
 
@@ -181,6 +184,12 @@ class LidPart(Part):
         v, u = np.meshgrid(np.linspace(0.0, 1.0, rows), np.arange(K) / K, indexing="ij")
         f = dict(loop=loop, upper=upper, s=s, order_upper=np.argsort(s[upper]), order_lower=np.argsort(s[~upper]),
                  quads=quads, faces=None, uv=np.stack([u.ravel(), v.ravel()], axis=1), rows=rows)
+        # the skin's own patch under the opening (trimmed, never drawn): each front row's
+        # point on it, from the rim toward the opening's centre in (u, v)
+        uv_rim = np.asarray(skin_uv, np.float64)[loop]
+        t = np.linspace(0.0, 1.0, FRONT_ROWS + 1)[:, None, None]
+        uv_under = uv_rim + t * UNDERLAY_REACH * (uv_rim.mean(axis=0) - uv_rim)
+        f["under"] = surface_basis(self.mask, uv_under.reshape(-1, 2))[0]
         f["rest_rims"] = self._rims(f, el)
         f["end"], f["rest_corners"] = end, ((alpha[0], alpha[end]), (el[0], el[end]))
         # per column and per row, fixed: neighbours round the ring, the margin's taper,
@@ -191,6 +200,10 @@ class LidPart(Part):
         f["deg"] = np.degrees(1.0 / (self.radius + CLEARANCE + THICKNESS / 2))  # degrees a unit, at the margin
         t = np.linspace(0.0, 1.0, FRONT_ROWS + 1)[:, None]
         f["lin"] = t
+        # the patch's share of the front: all of it at the rim, none at the margin, and none
+        # at the corners, where the columns converge on the canthus and the patch's rows
+        # (toward the opening's centre) would cross them
+        f["ease"] = 1.0 - (1.0 - t * t * (3.0 - 2.0 * t)) * np.sqrt(np.sin(np.pi * s))[None, :]
         f["hermite"] = (2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2)
         psi = np.linspace(0.0, np.pi, EDGE_ROWS + 1)[1:, None]
         f["psi"] = (np.sin(psi), np.cos(psi))
@@ -281,6 +294,15 @@ class LidPart(Part):
         # plus CLEARANCE (rho clamped: each point moved out along its ray from the centre)
         np.maximum(rho, back, out=rho)
         P = from_globe(alpha, el, rho, self.centre, self.lateral)  # (rows, K, 3)
+        # near the rim the front is the skin's own patch under the opening, so a brow raise
+        # stretches the lid as it does the skin (no trench under the brow), easing onto
+        # the globe-hugging profile toward the margin; then out of the globe again
+        under = (f["under"] @ np.asarray(frame.control_points, np.float64).reshape(-1, 3)).reshape(F, K, 3)
+        w = f["ease"][..., None]
+        front = (1.0 - w) * under + w * P[:F]
+        d = front - self.centre
+        r = np.sqrt((d * d).sum(axis=-1, keepdims=True))
+        P[:F] = self.centre + d * (np.maximum(r, back) / np.maximum(r, 1e-12))
         P[0] = A
         N = self._normals(P, f)
         if f["faces"] is None:  # first sight of this tessellation: the front faces away from the globe
@@ -314,7 +336,13 @@ class LidPart(Part):
         slope = radial / np.maximum(tangential, 0.2)  # depth per unit across
         span = np.sqrt((chord * chord).sum(axis=1))  # mask units across
         h00, h10, h01 = f["hermite"]
-        return h00 * r0 + h10 * (FRONT_TANGENT * span * slope) + h01 * r1
+        # monotone (Fritsch & Carlson 1980): the start tangent between 0 and 3x the fall,
+        # so the depth never dips below the margin's and rises again (a skin rim pulled
+        # far up by a brow raise, its slope steep into the opening, made the front dive
+        # onto the globe and fold: a groove down the stretched lid)
+        fall = r1 - r0
+        m0 = np.clip(FRONT_TANGENT * span * slope, np.minimum(0.0, 3.0 * fall), np.maximum(0.0, 3.0 * fall))
+        return h00 * r0 + h10 * m0 + h01 * r1
 
     def _normals(self, P: np.ndarray, f: dict) -> np.ndarray:
         """Unit normals of the sheet (rows, K, 3), out of the lid's front (away from the
