@@ -10,15 +10,14 @@ from facerender.files.rig import load_rig
 from tolerances import SEAM_ATOL, SEAM_TANGENT_COS
 
 
-def with_head(rig, density):
-    """A face of the default parts and the head (not yet among the default parts)."""
-    parts = default_parts(rig, density)
-    return Face(rig, density, [parts[0], HeadPart(rig.mask), *parts[1:]])
-
-
 @pytest.fixture(scope="module")
 def face():
-    return with_head(load_rig(), 4000)
+    return Face(load_rig(), 4000)
+
+
+def test_among_the_default_parts_after_the_skin():
+    names = [p.name for p in default_parts(load_rig(), 2000)]
+    assert names[:4] == ["skin", "head", "ear_l", "ear_r"]
 
 
 def setup_of(face):

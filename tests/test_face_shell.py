@@ -5,8 +5,7 @@ the thickness deep, finite; on the skin as it is, under a pose, and on the head 
 import numpy as np
 import pytest
 
-from facerender.face import Face, MeshShape, default_parts
-from facerender.face.parts.head import HeadPart
+from facerender.face import Face, MeshShape
 from facerender.face.shell import ShellTopology, solidify
 from facerender.files.rig import load_rig
 from tolerances import SHELL_DEPTH_ATOL, SHELL_FOLD_MAX_SHARE, SHELL_VOLUME_RTOL
@@ -16,9 +15,7 @@ THICKNESS = 2.0 / 94.0  # 2 mm (the sss skin's default) in mask units (the scene
 
 @pytest.fixture(scope="module")
 def face():
-    rig = load_rig()
-    parts = default_parts(rig, 3000)
-    return Face(rig, 3000, [parts[0], HeadPart(rig.mask), *parts[1:]])
+    return Face(load_rig(), 3000)
 
 
 def edges(faces):

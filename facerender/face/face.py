@@ -8,7 +8,7 @@ or places the eyes on its own.
 >>> from facerender.files.rig import load_rig
 >>> face = Face(load_rig(), density=2000)
 >>> [p.name for p in face.parts]  # doctest: +NORMALIZE_WHITESPACE
-['skin', 'eye_l', 'eye_r', 'lid_l', 'lid_r', 'caruncle_l', 'caruncle_r', 'tearline_l', 'tearline_r',
+['skin', 'head', 'ear_l', 'ear_r', 'eye_l', 'eye_r', 'lid_l', 'lid_r', 'caruncle_l', 'caruncle_r', 'tearline_l', 'tearline_r',
  'lashes_upper_l', 'lashes_lower_l', 'lashes_upper_r', 'lashes_lower_r', 'brow_l', 'brow_r',
  'teeth_upper', 'teeth_lower', 'gums_upper', 'gums_lower', 'tongue', 'lips', 'cavity_mouth', 'ala_l', 'ala_r']
 >>> shape = face.shape("12")
@@ -30,8 +30,10 @@ from ..muscles.facs import parse_facs
 from ..muscles.model import key_text
 from .geometry import bounds_of, check_part
 from .parts import Frame, Part, SkinPart, cavity_parts
+from .parts.ears import ear_parts
 from .parts.eyes import EyePart
 from .parts.hair import BrowPart, LashPart
+from .parts.head import HeadPart
 from .parts.lids import CarunclePart, LidPart, TearPart
 from .parts.mouth import mouth_parts
 from .parts.nose import ala_parts
@@ -75,7 +77,9 @@ class FaceShape:
 
 
 def default_parts(rig, density: int | None = None) -> list[Part]:
-    """The parts of a face made from ``rig``'s mask: the skin, an eye globe for every
+    """The parts of a face made from ``rig``'s mask: the skin, the head around it (the
+    skin continued past the mask's border over the cranium, under the chin and down the
+    neck) with an ear on each side, an eye globe for every
     eye the mask seats (turned by the rig's gaze AUs), the lids in each eye's opening
     (moved by its lid AUs) with the caruncle in its inner corner, the tear line and the
     lashes, the brows (on a mask of the thesis' 12 x 16 grid, whose rows and columns say
@@ -94,7 +98,8 @@ def default_parts(rig, density: int | None = None) -> list[Part]:
     closed = {"mouth"} if mouth else set()
     closed |= {a.hole.name for a in alae}
     cavities = [c for c in cavity_parts(rig.mask) if c.hole not in closed]
-    return [skin, *eyes, *lids, *corners, *lashes, *brows, *mouth, *alae, *cavities]
+    head = [HeadPart(rig.mask), *ear_parts()]
+    return [skin, *head, *eyes, *lids, *corners, *lashes, *brows, *mouth, *alae, *cavities]
 
 
 class Face:
