@@ -82,16 +82,20 @@ def measure(face=None, keep: Path | None = None):
 
 def main():
     from facerender.face import Face, default_parts
-    from facerender.face.parts.head import HeadPart
     from facerender.files.rig import load_rig
 
     rig = load_rig()
-    parts = default_parts(rig)
-    faces = {"default parts": Face(rig), "with the head": Face(rig, parts=[parts[0], HeadPart(rig.mask), *parts[1:]])}
+    # the mask alone (as before the head was a default part) beside the default face
+    alone = [p for p in default_parts(rig) if p.name not in ("head", "ear_l", "ear_r")]
+    faces = {"mask alone": Face(rig, parts=alone), "default (head)": Face(rig)}
     print("neutral face vs MediaPipe's canonical face (FaceMesh, similarity fit), inter-ocular distances")
     print("target: all <= 0.05, every region <= 0.07")
-    fits = {name: measure(face, keep=ROOT / "bench" / "results" / "canonical" / name.replace(" ", "_"))
-            for name, face in faces.items()}
+    out = ROOT / "bench" / "results" / "canonical"
+    fits = {}
+    for name, face in faces.items():
+        keep = out / name.split()[0]
+        fits[name] = measure(face, keep=keep)
+        np.save(keep / "residuals.npy", fits[name].residuals)  # (468, 3) fitted - canonical, IODs
     print(f"{'region':10s} " + " ".join(f"{n:>14s}" for n in fits))
     first = next(iter(fits.values()))
     for region in ["all", *first.regions]:

@@ -103,3 +103,46 @@ def test_fits_an_adaptive_skin(face):
     f = screen.part("head").setup(screen.skin.uv)
     K = len(f["loop"])
     np.testing.assert_array_equal(shape["head"].positions[:K], shape["skin"].positions[f["loop"]])
+
+
+def winding_ok(s) -> np.ndarray:
+    p, n, f = s.positions.astype(float), s.normals.astype(float), s.faces.astype(int)
+    cross = np.cross(p[f[:, 1]] - p[f[:, 0]], p[f[:, 2]] - p[f[:, 0]])
+    big = np.linalg.norm(cross, axis=1) > 1e-12
+    return (cross[big] * n[f[big]].sum(axis=1)).sum(axis=1) > 0
+
+
+@pytest.mark.parametrize("expr", ["neutral", "26E", "27E", "25+26+27"])
+def test_no_folds_when_the_jaw_drops(face, expr):
+    """Every head triangle winds about its normals, at rest and with the jaw dropped; the
+    skin under the chin follows the jaw down (its first rings below the chin go lower)."""
+    shape = face.shape(expr)
+    assert np.all(winding_ok(shape["head"])), expr
+    if expr != "neutral":
+        K = len(setup_of(face)["loop"])
+        rest = face.shape("neutral")["head"].positions.reshape(-1, K, 3)
+        now = shape["head"].positions.reshape(-1, K, 3)
+        chin = np.argmin(rest[0, :, 2])
+        assert now[1:6, chin, 2].mean() < rest[1:6, chin, 2].mean() - 0.02
+
+
+def test_ears_sit_on_the_head_beside_the_eyes(face):
+    """An ear each side, behind the eyes, between brow height and the base of the nose,
+    its front edge inside the head (no gap), finite, winding about its normals."""
+    from facerender.face.parts.ears import EMBED
+
+    shape = face.shape("neutral")
+    eyes = [g.center for g in face.mask.eyes]
+    for name, sign in (("ear_l", 1), ("ear_r", -1)):
+        s = shape[name]
+        p = s.positions.astype(float)
+        assert np.all(np.isfinite(p)) and np.all(np.isfinite(s.normals))
+        assert np.all(winding_ok(s))
+        assert np.all(sign * p[:, 0] > 0.6)
+        assert p[:, 1].min() > max(e[1] for e in eyes) + 0.5
+        assert 0.0 < p[:, 2].max() < 0.3 and -0.75 < p[:, 2].min() < -0.4
+        # the ring of the profile's last samples (the back face's root) is inside the head
+        last = p.reshape(-1, 48, 3)[-1]
+        assert np.all(head_implicit(last) < -0.5 * EMBED)
+    # mirror images of each other
+    np.testing.assert_allclose(shape["ear_l"].positions * [-1, 1, 1], shape["ear_r"].positions, atol=1e-6)

@@ -53,7 +53,7 @@ LASH_LENGTH = {"upper": 0.085, "lower": 0.045}
 
 # The left brow in grid coordinates: t from the head (0) to the tail (1).
 _HEAD_COL, _TAIL_COL = 8.45, 12.2
-_ROW = 3.15          # the brow's middle line at the head
+_ROW = 3.45          # the brow's middle line at the head
 _ARCH = 0.3          # how far (rows) it rises at its peak
 _DROP = 0.2          # and falls again toward the tail
 _HALF = (0.30, 0.10)  # half its height at the head and at the tail (rows)

@@ -240,6 +240,7 @@ class HeadPart(Part):
         v, u = np.meshgrid(tt, np.arange(K) / K, indexing="ij")
         return dict(
             loop=loop, inner=inner, guides=guides, jaw_share=jaw_share,
+            jaw_cols=np.flatnonzero((jaw_share > 0).any(axis=0)),
             b_guides=basis[:, 2:].astype(np.float32), db_guides=dbasis[:, 2:].astype(np.float32),
             b_ab=basis[:, :2].astype(np.float32), db_ab=dbasis[:, :2].astype(np.float32),
             fixed=np.einsum("tc,ckd->tkd", basis[:, 2:], guides).astype(np.float32),
@@ -261,7 +262,7 @@ class HeadPart(Part):
         dtype = p.dtype
         A = p[f["loop"]].astype(np.float32)
         out = A - p[f["inner"]]
-        out /= np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-12)
+        out /= np.maximum(np.sqrt(np.einsum("ij,ij->i", out, out)), 1e-12)[:, None]
         B = A + np.float32(TANGENT_STEP) * out
         K = len(A)
         # Only A and B move: rings = basis[:, :2] (A, B) + the guides' fixed share.
@@ -269,13 +270,12 @@ class HeadPart(Part):
         rings = (f["b_ab"] @ AB).reshape(RINGS, K, 3) + f["fixed"]
         dv = (f["db_ab"] @ AB).reshape(RINGS, K, 3) + f["fixed_dv"]
         if jaw is not None and jaw.angle != 0.0:
-            g = f["guides"]
-            moved = f["jaw_share"] > 0
-            delta = np.zeros_like(g)
-            delta[moved] = (jaw.apply(g[moved]) - g[moved]) * f["jaw_share"][moved][:, None]
-            delta = delta.reshape(len(g), K * 3).astype(np.float32)
-            rings += (f["b_guides"] @ delta).reshape(RINGS, K, 3)
-            dv += (f["db_guides"] @ delta).reshape(RINGS, K, 3)
+            cols = f["jaw_cols"]  # the curves whose guides turn with the jaw
+            g = f["guides"][:, cols]
+            share = f["jaw_share"][:, cols, None]
+            delta = ((jaw.apply(g.reshape(-1, 3)).reshape(g.shape) - g) * share).reshape(len(g), -1).astype(np.float32)
+            rings[:, cols] += (f["b_guides"] @ delta).reshape(RINGS, len(cols), 3)
+            dv[:, cols] += (f["db_guides"] @ delta).reshape(RINGS, len(cols), 3)
         rings[0] = A  # exactly the skin's border: no crack
         du = np.empty_like(rings)
         du[:, 1:-1] = rings[:, 2:] - rings[:, :-2]
@@ -285,7 +285,7 @@ class HeadPart(Part):
         n[..., 0] = du[..., 1] * dv[..., 2] - du[..., 2] * dv[..., 1]
         n[..., 1] = du[..., 2] * dv[..., 0] - du[..., 0] * dv[..., 2]
         n[..., 2] = du[..., 0] * dv[..., 1] - du[..., 1] * dv[..., 0]
-        n /= np.maximum(np.sqrt((n * n).sum(axis=-1, keepdims=True)), 1e-12)  # outward (the loop runs clockwise seen from the front)
+        n /= np.maximum(np.sqrt(np.einsum("...i,...i->...", n, n)), 1e-12)[..., None]  # outward (the loop runs clockwise seen from the front)
         return MeshShape(rings.reshape(-1, 3).astype(dtype, copy=False), n.reshape(-1, 3).astype(dtype, copy=False),
                          f["uv"], f["faces"])
 
