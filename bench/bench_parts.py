@@ -7,15 +7,16 @@ run inside), and of the whole ``Face.shape``, with the mouth's parts' and the ha
 strands' (brows, lashes) share of it. Then the two collision constraints' least
 clearances over the sweeps the tests make, at this density:
 
-- the lids from the globes (every lid and gaze AU alone and in pairs at A-E): the exact
-  distance from each globe's centre to every lid triangle;
-- the lips from the teeth (every lip and jaw AU alone and in pairs at A-E): the analytic
-  distance from every lip vertex, edge midpoint and triangle centroid to the nearest crown.
+- the lids (caruncles, tear lines) from the globes (every lid and gaze AU alone and in
+  pairs at A-E): the exact distance from each globe's centre to every triangle;
+- the lips from the teeth (every lip and jaw AU alone and in pairs at A-E): the exact
+  distance of every lip triangle from every crown (a certified lower bound).
+
+Both are :mod:`facerender.face.clearance`, the measure and the sweeps the tests use.
 
 Target for the whole face: 10 ms a pose.
 """
 
-import itertools
 import time
 
 import numpy as np
@@ -23,58 +24,25 @@ import numpy as np
 from .timing import median_ms
 
 EXPRESSIONS = ("neutral", "1+2+5", "43", "61+63", "4+42", "L46", "12", "18", "25+26", "27", "23+24", "28")
-#: The mouth's Action Units the lips' sweep takes (those the rig has).
-MOUTH_AUS = ("18", "22", "23", "24", "25", "26", "27", "28")
 #: The mouth's parts (their share of a frame).
 MOUTH_PARTS = ("teeth_upper", "teeth_lower", "gums_upper", "gums_lower", "tongue", "lips", "cavity_mouth")
 #: The hair strands' parts (brows and lashes).
 STRAND_PARTS = ("brow_l", "brow_r", "lashes_upper_l", "lashes_lower_l", "lashes_upper_r", "lashes_lower_r")
 
 
-def _clearance(face, rig, levels) -> tuple[float, str, int]:
-    """The least distance from any lid (caruncle, tear line) triangle to its globe, over the sweep."""
-    from facerender.face.geometry import point_triangle_distance
-    from facerender.face.parts.eyerig import GAZE_ACTIONS, LID_ACTIONS
+def _clearances(face, rig):
+    """The least clearances over the tests' sweeps (tests/test_face_collisions.py), on the
+    whole face: ``[(what, Clearance, pose, poses, seconds)]``."""
+    from facerender.face.clearance import lid_clearances, lid_sweep_aus, lip_clearances, mouth_sweep_aus, sweep, sweep_clearance
 
-    names = [n[2:] for n in rig.au_names() if n in LID_ACTIONS or n in GAZE_ACTIONS]
-    pairs = [(k, k) for k in levels] + [(levels[0], levels[-1]), (levels[-1], levels[0])]
-    poses = [f"{n}{k}" for n in names for k in levels]
-    poses += [f"{a}{ka}+{b}{kb}" for a, b in itertools.combinations(names, 2) for ka, kb in pairs]
-    worst, where = np.inf, None
-    for expr in poses:
-        shape = face.shape(expr)
-        for g in rig.mask.eyes:
-            for part in ("lid", "caruncle", "tearline"):
-                m = shape[f"{part}_{g.name[-1]}"]
-                c = float(point_triangle_distance(g.center, m.positions, m.faces).min()) - g.radius
-                if c < worst:
-                    worst, where = c, f"{expr} ({part})"
-    return worst, where, len(poses)
-
-
-def _mouth_clearance(face, rig, levels) -> tuple[float, str, int]:
-    """The least distance from the lips (vertices, edge midpoints, centroids) to a crown."""
-    from facerender.face.parts import Frame
-    from facerender.face.parts.jaw import jaw_motion
-
-    names = [n for n in MOUTH_AUS if f"AU{n}" in rig.au_names()]
-    poses = [f"{n}{k}" for k in levels for n in names]
-    poses += [f"{a}{k}+{b}{k}" for k in levels for a, b in itertools.combinations(names, 2)]
-    lips = face.part("lips")
-    dent = lips.dentition
-    worst, where = np.inf, None
-    for expr in poses:
-        pose = face.pose(expr)
-        frame = Frame(pose, rig.control_points(pose), {}, rig.joints(pose))
-        jaw = jaw_motion(frame, rig.mask.control_points)
-        m = lips.shape(frame)
-        p, f = np.asarray(m.positions, np.float64), m.faces
-        a, b, c = p[f[:, 0]], p[f[:, 1]], p[f[:, 2]]
-        pts = np.concatenate([p, (a + b) / 2, (b + c) / 2, (c + a) / 2, (a + b + c) / 3])
-        d = min(dent.distance(pts, "upper")[0].min(), dent.distance(pts, "lower", jaw)[0].min())
-        if d < worst:
-            worst, where = d, expr
-    return worst, where, len(poses)
+    out = []
+    for what, aus, measure in (("lids", lid_sweep_aus(rig), lid_clearances),
+                               ("lips", mouth_sweep_aus(rig), lambda s: lip_clearances(face, s))):
+        poses = sweep(aus)
+        t = time.perf_counter()
+        worst, where, _ = sweep_clearance(face, poses, measure)
+        out.append((what, worst, where, len(poses), time.perf_counter() - t))
+    return out
 
 
 def main(repeat: int = 100):
@@ -113,14 +81,9 @@ def main(repeat: int = 100):
     print(f"pose -> every part (Face.shape): {np.median(wholes):.2f} ms/pose (median over expressions)  "
           f"[target <= 10 ms]; the mouth's parts {share(MOUTH_PARTS):.2f} ms of it, the brows' and lashes' "
           f"{strands} strands {share(STRAND_PARTS):.2f} ms")
-    t = time.perf_counter()
-    worst, where, n = _clearance(face, rig, "ABCDE")
-    print(f"lids' (caruncles', tear lines') least clearance from the globes over {n} poses (lid and gaze AUs alone and in pairs at A-E): "
-          f"{worst:.5f} mask units at {where} ({time.perf_counter() - t:.0f} s)")
-    t = time.perf_counter()
-    worst, where, n = _mouth_clearance(face, rig, "ABCDE")
-    print(f"lips' least clearance from the teeth over {n} poses (lip and jaw AUs alone and in pairs at A-E): "
-          f"{worst:.5f} mask units at {where} ({time.perf_counter() - t:.0f} s)")
+    for what, worst, where, n, seconds in _clearances(face, rig):
+        print(f"{what}' least clearance over {n} poses ({'lid and gaze' if what == 'lids' else 'lip and jaw'} AUs "
+              f"alone and in pairs at A-E): {worst} mask units at {where} ({seconds:.0f} s)")
 
 
 if __name__ == "__main__":

@@ -9,10 +9,8 @@ import pytest
 from facerender.face import Face
 from facerender.face.parts.aperture import Canthi, margins
 from facerender.face.parts.eyerig import GAZE_ACTIONS, LID_ACTIONS, EyeDrive, LidState
-from facerender.face.parts.lids import CLEARANCE, EDGE_ROWS, FRONT_ROWS, LidPart, to_globe
+from facerender.face.parts.lids import EDGE_ROWS, FRONT_ROWS, LidPart, to_globe
 from facerender.files.rig import load_rig
-from facerender.muscles.facs import INTENSITY
-from facerender.face.geometry import point_triangle_distance
 from raycast import first_triangle_hit, sphere_hit, triangles_in_cone, triangles_near
 from tolerances import IRIS_VISIBLE_MIN, LID_FOLD_MAX_SHARE, LID_STILL_DEG, SEAM_ATOL
 
@@ -134,48 +132,8 @@ class TestClosing:
         np.testing.assert_array_equal(shape["lid_r"].positions, rest["lid_r"].positions)
 
 
-def lid_aus(rig):
-    return [n for n in rig.au_names() if n in LID_ACTIONS or n in GAZE_ACTIONS]
-
-
-#: The parts around each globe that must keep out of it: the lids, the caruncle, the tear line.
-AROUND = ("lid", "caruncle", "tearline")
-
-
-def clearance(shape, rig) -> float:
-    """The least distance from the triangles of the lids (caruncle, tear line) to their globe's surface."""
-    out = np.inf
-    for name, (c, r) in globes(rig).items():
-        for part in AROUND:
-            m = shape[f"{part}_{name[-1]}"]
-            out = min(out, float(point_triangle_distance(c, m.positions, m.faces).min()) - r)
-    return out
-
-
-def test_lids_never_reach_into_the_globes(face, rig):
-    """Every lid and gaze AU alone and in pairs at A-E (the sides together): the lids'
-    triangles (and the caruncle's and tear line's) keep out of the globes, their vertices
-    by CLEARANCE."""
-    names = lid_aus(rig)
-    assert {"AU5", "AU41", "AU42", "AU43", "AU45", "AU46", "AU61", "AU62", "AU63", "AU64"} <= set(names)
-    levels = list(INTENSITY.values())
-    worst, where = np.inf, None
-    # every pair at each level together, and the two extremes crossed (A with E, E with A)
-    pairs = [(k, k) for k in INTENSITY] + [("A", "E"), ("E", "A")]
-    poses = [(f"{n}{k}",) for n in names for k in INTENSITY]
-    poses += [(f"{a}{ka}", f"{b}{kb}") for a, b in itertools.combinations(names, 2) for ka, kb in pairs]
-    assert len(levels) == 5
-    for terms in poses:
-        shape = face.shape("+".join(t[2:] for t in terms))
-        c = clearance(shape, rig)
-        if c < worst:
-            worst, where = c, terms
-        for g, (centre, radius) in globes(rig).items():
-            for part in AROUND:
-                p = np.asarray(shape[f"{part}_{g[-1]}"].positions, np.float64)
-                assert np.linalg.norm(p - centre, axis=1).min() >= (radius + CLEARANCE) * (1 - 1e-6), (part, terms)
-    print(f"least lid clearance over {len(poses)} poses: {worst:.5f} mask units at {'+'.join(where)}")
-    assert worst > 0
+# The lids' clearance from the globes over every lid and gaze AU alone and in pairs:
+# tests/test_face_collisions.py (facerender.face.clearance).
 
 
 class TestAperture:

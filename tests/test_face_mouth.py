@@ -1,15 +1,13 @@
 """The mouth: lips tied to the mask, closed at rest, parted, pressed, puckered; teeth on the
 arch, the lower set on the jaw; lips never through the teeth; a closed cavity behind."""
 
-import itertools
-
 import numpy as np
 import pytest
 
 from facerender.face import Face
 from facerender.face.parts import Frame
 from facerender.face.parts.jaw import jaw_motion, jaw_points
-from facerender.face.parts.lips import ACROSS, ALONG, TEETH_CLEARANCE
+from facerender.face.parts.lips import ACROSS, ALONG
 from facerender.face.parts.teeth import _crown_mesh, rounded_box_distance
 from facerender.files.rig import load_rig
 from facerender.muscles import ActionUnit, Affector, Muscle, Rig, Symmetry, Zipper
@@ -19,12 +17,8 @@ from raycast import camera_rays, first_triangle_hit
 from tolerances import APPEARANCE_MIN, DISPLACEMENT_ATOL
 
 DENSITY = 2000
-#: The mouth's Action Units: the lips' (this issue) and the jaw's (when the rig has them).
-LIP_AUS = ("18", "22", "23", "24", "25", "28")
+#: The jaw's Action Units (when the rig has them).
 JAW_AUS = ("26", "27")
-LEVELS = "ABCDE"
-#: How far from the crowns the sweep measures (the least clearance is nearer than that).
-NEAR_ENOUGH = 0.02
 
 
 def stand_in_jaw(mask, angle=0.30, axis=(0.55, -0.40)):
@@ -133,42 +127,8 @@ class TestLips:
         assert front(face.shape("28")) > front(face.shape(None)) + APPEARANCE_MIN
 
 
-def sweep(face):
-    """Every lip and jaw AU alone and in pairs, at each of A-E."""
-    aus = LIP_AUS + jaw_aus(face)
-    for level in LEVELS:
-        for au in aus:
-            yield f"{au}{level}"
-        for a, b in itertools.combinations(aus, 2):
-            yield f"{a}{level}+{b}{level}"
-
-
-def triangle_samples(mesh):
-    p = np.asarray(mesh.positions, np.float64)
-    f = mesh.faces
-    a, b, c = p[f[:, 0]], p[f[:, 1]], p[f[:, 2]]
-    return np.concatenate([p, (a + b) / 2, (b + c) / 2, (c + a) / 2, (a + b + c) / 3])
-
-
-def test_lips_never_through_the_teeth(face, record_property):
-    """Over the sweep, no vertex, edge midpoint or centroid of the lips lies nearer the
-    crowns than the constraint's clearance (less float rounding): the least clearance."""
-    lips = face.part("lips")
-    dent = lips.dentition
-    rig = face.rig
-    least = np.inf
-    for expr in sweep(face):
-        pose = face.pose(expr)  # the lips alone, in the frame Face.shape would give them
-        frame = Frame(pose, rig.control_points(pose), {}, rig.joints(pose))
-        jaw = jaw_motion(frame, face.mask.control_points)
-        pts = triangle_samples(lips.shape(frame))
-        d = min(dent.distance(pts, "upper", near=NEAR_ENOUGH)[0].min(),
-                dent.distance(pts, "lower", jaw, near=NEAR_ENOUGH)[0].min())
-        least = min(least, d)
-        assert d > 0.0, expr
-    record_property("least_lip_teeth_clearance", least)
-    print(f"least lip-teeth clearance over the sweep: {least:.5f} mask units")
-    assert least >= TEETH_CLEARANCE * 0.5
+# The lips' clearance from the crowns over every lip and jaw AU alone and in pairs:
+# tests/test_face_collisions.py (facerender.face.clearance).
 
 
 class TestTeeth:
