@@ -81,6 +81,13 @@ MAX_COUNT = 10_000
 def bad_values(values, bound: float | None = None) -> tuple[int, int, str]:
     """How many of ``values`` are not finite (or beyond ``bound`` in absolute value):
     ``(count, flat index of the first, "NaN" | "infinite" | "beyond +-bound")``."""
+    a = np.asarray(values)
+    if a.dtype.kind == "f" and a.size:
+        # the common case in one or two passes, no copy: min and max are NaN when any value
+        # is, and infinite when any is
+        lo, hi = a.min(), a.max()
+        if np.isfinite(lo) and np.isfinite(hi) and (bound is None or (-bound <= lo and hi <= bound)):
+            return 0, -1, ""
     a = np.asarray(values, dtype=np.float64).reshape(-1)
     finite = np.isfinite(a)
     ok = finite if bound is None else finite & (np.abs(np.where(finite, a, 0.0)) <= bound)

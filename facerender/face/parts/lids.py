@@ -295,7 +295,7 @@ class LidPart(Part):
         np.maximum(rho, back, out=rho)
         P = from_globe(alpha, el, rho, self.centre, self.lateral)  # (rows, K, 3)
         P[0] = A
-        self._keep_triangles_off(P.reshape(-1, 3), f["triangles"], K)
+        self._keep_triangles_off(P, f["triangles"])
         N = self._normals(P, f)
         if f["faces"] is None:  # first sight of this tessellation: the front faces away from the globe
             mid = FRONT_ROWS // 2
@@ -309,13 +309,15 @@ class LidPart(Part):
         dtype = np.asarray(skin.positions).dtype
         return MeshShape(P.reshape(-1, 3).astype(dtype), N.reshape(-1, 3).astype(dtype), f["uv"], f["faces"])
 
-    def _keep_triangles_off(self, P: np.ndarray, triangles: np.ndarray, seam: int) -> None:
-        """The triangles' collision constraint, in place on ``P`` (V, 3): a triangle any
-        point of which lies nearer the globe's centre than its radius plus
+    def _keep_triangles_off(self, P: np.ndarray, triangles: np.ndarray) -> None:
+        """The triangles' collision constraint, in place on the sheet ``P`` (rows, K, 3): a
+        triangle any point of which lies nearer the globe's centre than its radius plus
         :data:`TRIANGLE_CLEARANCE` has its vertices moved out along their rays from the
         centre, scaled so that it lies at that distance (a triangle scaled about the
         centre has its distance scaled alike), the largest scale a vertex's triangles ask;
-        the seam (the first ``seam`` vertices, the skin's) never moves.
+        the seam (row 0, the skin's) never moves. ``triangles``: the sheet's, as
+        :meth:`setup` cuts its quads (each quad's (a, b, b + K) first, then its
+        (a, b + K, a + K)).
 
         Most triangles are cleared by a bound and never measured: a point ``sum w_i v_i``
         of a triangle is ``sum w_i |v_i|^2 - sum w_i w_j |v_i - v_j|^2`` (squared) from the
@@ -323,29 +325,38 @@ class LidPart(Part):
         from ..clearance import closest_on_triangles
 
         target = self.radius + TRIANGLE_CLEARANCE
+        flat = P.reshape(-1, 3)
         for _ in range(TRIANGLE_ROUNDS):
+            # on the grid: the quads' edges (along a row, down a column, the diagonal the
+            # quad is cut along) and their corners' squared distances from the centre
             d = P - self.centre
-            r2 = (d * d).sum(axis=1)
-            a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
-            edge = lambda i, j: ((P[i] - P[j]) ** 2).sum(axis=1)
-            longest = np.maximum(np.maximum(edge(a, b), edge(b, c)), edge(c, a))
-            low = np.flatnonzero(np.minimum(np.minimum(r2[a], r2[b]), r2[c]) - longest / 3.0 < target * target)
+            r2 = (d * d).sum(axis=-1)
+            nxt = np.roll(P, -1, axis=1)
+            row = ((nxt - P) ** 2).sum(axis=-1)  # (rows, K): (j, k) to (j, k + 1)
+            col = ((P[1:] - P[:-1]) ** 2).sum(axis=-1)  # (rows - 1, K): (j, k) to (j + 1, k)
+            diag = ((nxt[1:] - P[:-1]) ** 2).sum(axis=-1)  # (j, k) to (j + 1, k + 1)
+            r2n = np.roll(r2, -1, axis=1)
+            first = np.minimum(np.minimum(r2[:-1], r2n[:-1]), r2n[1:]) - np.maximum(
+                np.maximum(row[:-1], np.roll(col, -1, axis=1)), diag) / 3.0  # (a, b, b + K)
+            second = np.minimum(np.minimum(r2[:-1], r2n[1:]), r2[1:]) - np.maximum(
+                np.maximum(diag, row[1:]), col) / 3.0  # (a, b + K, a + K)
+            low = np.flatnonzero(np.concatenate([first.ravel(), second.ravel()]) < target * target)
             if not len(low):
                 return
             t = triangles[low]
-            q = closest_on_triangles(self.centre, P[t[:, 0]], P[t[:, 1]], P[t[:, 2]]) - self.centre
+            q = closest_on_triangles(self.centre, flat[t[:, 0]], flat[t[:, 1]], flat[t[:, 2]]) - self.centre
             dist = np.sqrt((q * q).sum(axis=1))
             near = dist < target
             if not near.any():
                 return
-            scale = np.ones(len(P))
+            scale = np.ones(len(flat))
             for k in range(3):
                 np.maximum.at(scale, t[near, k], target / np.maximum(dist[near], 1e-12))
-            scale[:seam] = 1.0
-            moved = scale > 1.0
-            if not moved.any():
+            scale[:P.shape[1]] = 1.0
+            moved = np.flatnonzero(scale > 1.0)
+            if not len(moved):
                 return
-            P[moved] = self.centre + d[moved] * scale[moved, None]
+            flat[moved] = self.centre + (flat[moved] - self.centre) * scale[moved, None]
 
     def _front_depth(self, f, A, normals, r0, a1, e1, r1) -> np.ndarray:
         """The front's distance from the globe's centre, rim (r0) to the margin's front
@@ -414,14 +425,18 @@ class LidPart(Part):
         """
         f = self._setup_for(frame.shapes["skin"])
         K = len(f["loop"])
-        P = np.asarray(frame.shapes[self.name].positions, np.float64).reshape(-1, K, 3)
-        end = f["end"]
-        cols = np.arange(end + 1) if upper else np.r_[end:K, 0]
-        order = np.argsort(f["s"][cols], kind="stable")
-        cols, sc = cols[order], f["s"][cols][order]
+        P = np.asarray(frame.shapes[self.name].positions).reshape(-1, K, 3)
+        key = ("margin", bool(upper))
+        if key not in f:  # fixed per tessellation: the margin's columns in order of s
+            end = f["end"]
+            cols = np.arange(end + 1) if upper else np.r_[end:K, 0]
+            order = np.argsort(f["s"][cols], kind="stable")
+            f[key] = (cols[order], f["s"][cols][order])
+        cols, sc = f[key]
 
-        def at(rows_xyz, q):
-            return np.stack([np.interp(q, sc, rows_xyz[cols, i]) for i in range(3)], axis=1)
+        def at(row_xyz, q):
+            xyz = np.asarray(row_xyz[cols], np.float64)
+            return np.stack([np.interp(q, sc, xyz[:, i]) for i in range(3)], axis=1)
 
         s = np.asarray(s, np.float64)
         points = at(P[FRONT_ROWS + 1 if row is None else int(row)], s)

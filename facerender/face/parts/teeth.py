@@ -231,15 +231,14 @@ class Dentition:
         """
         arch = self.arch[which][0]
         env = self.envelope(which)
-        among = np.arange(len(points)) if among is None else np.asarray(among)
-        p = np.asarray(points[among], np.float64)
+        p = np.asarray(points if among is None else points[np.asarray(among)], np.float64)
         if jaw is not None:
             R, t = jaw
             p = (p - t) @ R
         # first the heights the band spans at all (cheap), then round the arch
         lo, hi = env["z_span"]
         keep = np.flatnonzero((p[:, 2] >= lo - clearance) & (p[:, 2] <= hi + clearance))
-        among, p = among[keep], p[keep]
+        among, p = (keep if among is None else np.asarray(among)[keep]), p[keep]
         th, r = arch.polar(p)
         b = np.clip(((th + np.pi) / (2 * np.pi) * ENVELOPE_BINS).astype(int), 0, ENVELOPE_BINS - 1)
         step = clearance / min(arch.W, arch.D)  # clearance in the scaled coordinates (at least)
