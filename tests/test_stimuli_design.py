@@ -160,4 +160,9 @@ class TestViews:
         for a, b in zip(spec.data["light"], turned_scene(spec, 30.0).data["light"]):  # same angle to the camera
             np.testing.assert_allclose(turn(a["position"], 30.0), b["position"], atol=1e-12)
         assert spec.data["camera"]["direction"] == [0.0, 1.0, 0.0]                   # the original is untouched
+        for yaw in (30.0, 90.0):  # the backdrop faces the turned camera as it faced the front one
+            b = turned_scene(spec, yaw).data["backdrop"]
+            np.testing.assert_allclose(b["normal"], turn([0.0, -1.0, 0.0], yaw), atol=1e-12)
+            np.testing.assert_allclose(b["position"], turn(spec.data["backdrop"]["position"], yaw), atol=1e-12)
+        assert "normal" not in spec.data["backdrop"]
         np.testing.assert_allclose(turn(turn([0.3, 1.0, 0.2], 30), -30), [0.3, 1.0, 0.2], atol=1e-15)

@@ -50,5 +50,9 @@ def turned_scene(spec: SceneSpec, yaw: float) -> SceneSpec:
         if "target" in light:
             light["target"] = turn(light["target"], yaw).tolist()
     if "backdrop" in data:
-        data["backdrop"]["position"] = turn(data["backdrop"]["position"], yaw).tolist()
+        b = data["backdrop"]
+        b["position"] = turn(b["position"], yaw).tolist()
+        # its face turns too (the scene's default faces -y, the front camera): at a yaw of
+        # 90 an unturned backdrop stood edge-on across the frame
+        b["normal"] = turn(b.get("normal", [0.0, -1.0, 0.0]), yaw).tolist()
     return replace(spec, data=data)
