@@ -3,8 +3,11 @@
 - aus-contact-sheet.png: every AU of the default rig at C and at E (docs/aus.md);
 - combinations.png: the issue's combinations under the thesis' rule and ours (docs/muscles.md);
 - emotions.png: the emotion prototypes as the rig makes them (docs/aus.md).
+
+``python docs/aus_pictures.py emotions`` (or ``aus``, ``combinations``) renders one only.
 """
 
+import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -49,7 +52,7 @@ def sheet(rows, path, heading=None):
     print(f"wrote docs/{path.name}")
 
 
-def main(size=(176, 204), spp=48):
+def main(which=("aus", "combinations", "emotions"), size=(176, 204), spp=48):
     from facerender.face import Face
     from facerender.files.rig import load_rig
     from facerender.muscles.emotions import PROTOTYPES
@@ -60,25 +63,28 @@ def main(size=(176, 204), spp=48):
     rig = load_rig()
     face = Face(rig)
     settings = RenderSettings(width=size[0], height=size[1], spp=spp, seed=0, scene="studio")
-    numbers = [str(au.number) for au in sorted(rig.action_units, key=lambda a: a.number)]
-    half = (len(numbers) + 1) // 2
-    rows = []
-    for part in (numbers[:half], numbers[half:]):
-        for level in "CE":
-            rows.append(tiles(face, [f"{n}{level}" for n in part], settings))
-    sheet(rows, HERE / "aus-contact-sheet.png", "every AU of the default rig at C (55 % of zipmax) and E (100 %)")
+    if "aus" in which:
+        numbers = [str(au.number) for au in sorted(rig.action_units, key=lambda a: a.number)]
+        half = (len(numbers) + 1) // 2
+        rows = []
+        for part in (numbers[:half], numbers[half:]):
+            for level in "CE":
+                rows.append(tiles(face, [f"{n}{level}" for n in part], settings))
+        sheet(rows, HERE / "aus-contact-sheet.png", "every AU of the default rig at C (55 % of zipmax) and E (100 %)")
 
-    thesis = Face(replace(rig, rule="thesis"))
-    rows = [tiles(thesis, COMBINATIONS, settings, label=lambda e: f"{e} thesis"),
-            tiles(face, COMBINATIONS, settings, label=lambda e: f"{e} dominant")]
-    sheet(rows, HERE / "combinations.png", "the thesis' magnitude-weighted average (top) and the dominant rule (bottom)")
+    if "combinations" in which:
+        thesis = Face(replace(rig, rule="thesis"))
+        rows = [tiles(thesis, COMBINATIONS, settings, label=lambda e: f"{e} thesis"),
+                tiles(face, COMBINATIONS, settings, label=lambda e: f"{e} dominant")]
+        sheet(rows, HERE / "combinations.png", "the thesis' magnitude-weighted average (top) and the dominant rule (bottom)")
 
-    from facerender.muscles import format_facs, parse_facs
+    if "emotions" in which:
+        from facerender.muscles import format_facs, parse_facs
 
-    rows = [tiles(face, list(PROTOTYPES), settings, label=lambda e: f"{e}: {format_facs(parse_facs(e, rig), rig)}")]
-    sheet(rows, HERE / "emotions.png", "the emotion prototypes (lid and lip terms wait for their parts)")
+        rows = [tiles(face, list(PROTOTYPES), settings, label=lambda e: f"{e}: {format_facs(parse_facs(e, rig), rig)}")]
+        sheet(rows, HERE / "emotions.png", "the emotion prototypes, every term posed (lids and lips included)")
 
 
 if __name__ == "__main__":
     np.seterr(all="ignore")
-    main()
+    main(tuple(sys.argv[1:]) or ("aus", "combinations", "emotions"))

@@ -51,6 +51,12 @@ class TestNotation:
         assert {t.number for name in PROTOTYPES for t in parse_terms(name) if t.optional} == {5, 23, 25}
         assert {5, 23, 25} <= PART_AUS and not PART_AUS & {6, 7, 9, 12, 15, 20, 26, 44}
 
+    @pytest.mark.parametrize("name", list(PROTOTYPES))
+    def test_the_bundled_rig_poses_every_prototype_whole(self, rig, name):
+        # the lids and lips are parts of the default face: no optional term is dropped
+        assert left_out(name, rig) == []
+        assert format_facs(parse_facs(name, rig), rig) == PROTOTYPES[name]
+
     def test_the_other_terms_are_required(self, rig):
         with pytest.raises(InputError, match=r"unknown AU 15 .*\(in sadness: 1\+4\+15\)"):
             parse_facs("sadness", without(rig, "AU15"))

@@ -9,7 +9,8 @@ stimulus design's ``emotions``): :func:`facerender.muscles.facs.parse_terms` exp
 
 A prototype's terms of the lids and lips (AU 5, 41-43, 45, 46 and 18, 22-25, 28, which
 come with the face's parts) are *optional*: a rig without them poses the rest (surprise is 1+2+26
-until the lids bring 5B) and :func:`left_out` says what was dropped. Every other term is
+without AU5) and :func:`left_out` says what was dropped. The bundled rig has them all: it
+poses every prototype whole. Every other term is
 required: a rig without AU15 cannot pose sadness (an InputError names the AU).
 
 >>> PROTOTYPES["sadness"]
