@@ -47,6 +47,11 @@ flip_max = 0.5
         assert read_manifest(p, goldens=tmp_path / "x").goldens == tmp_path / "x"
         assert golden_path(Path("g"), "v", "c") == Path("g/v/c.exr")
 
+    def test_a_case_views_the_face_through_its_scene(self, tmp_path):
+        p = write(tmp_path, '[[case]]\nname = "a"\nexpr = "1"\nscene = "profile"\n'
+                            '[[case]]\nname = "b"\nexpr = "1"\nscene = "three_quarter"\n')
+        assert [c.scene for c in read_manifest(p).cases] == ["profile", "three_quarter"]
+
     def test_scene_file_is_resolved(self, tmp_path):
         (tmp_path / "my.toml").write_text("")
         p = write(tmp_path, '[[case]]\nname = "a"\nexpr = "1"\nscene = "my.toml"\n')
@@ -65,6 +70,12 @@ class TestErrors:
         ('[[case]]\nname = "a"\nexpr = "1"\nframe = 1\n', 1, "frame goes with script"),
         ('[[case]]\nname = "a"\nexpr = "1"\nflip_max = -1\n', 1, "flip_max"),
         ('[[case]\nname = "a"\n', 1, "not valid TOML"),
+        ('[[case]]\nname = "a"\nexpr = "1"\nscene = "three-quarter"\n', 1,
+         "no scene 'three-quarter'; expected a bundled scene (facs, profile, studio, thesis, three_quarter)"),
+        ('[defaults]\nscene = "side"\n\n[[case]]\nname = "a"\nexpr = "1"\n', 1, "no scene 'side'"),
+        ('[[case]]\nname = "a"\nexpr = "1"\n\n[[case]]\nname = "b"\nexpr = "1"\nscene = "nope.toml"\n', 5,
+         "no scene file 'nope.toml'"),
+        ('[[case]]\nname = "a"\nexpr = "1"\nscene = 3\n', 1, "scene: expected a scene name or file"),
     ])
     def test_bad_case(self, tmp_path, body, line, words):
         p = write(tmp_path, body)

@@ -33,7 +33,7 @@ from pathlib import Path
 
 from ..errors import InputError, shorten
 from ..files.tomlfile import shown
-from ..paths import data_dir
+from ..paths import data_dir, scenes_dir
 
 __all__ = ["Case", "Manifest", "read_manifest", "golden_path", "resolve_path", "with_changes", "DEFAULTS"]
 
@@ -139,7 +139,17 @@ def _settings(table: dict, path: Path, line, base: Path) -> dict:
         v = table["scene"]
         _check(isinstance(v, str) and v, path, line, f"scene: expected a scene name or file, got {shown(v)}")
         # A name ("facs") stays a name; anything that looks like a file is resolved here.
-        out["scene"] = str(resolve_path(v, base)) if ("/" in v or v.endswith(".toml")) else v
+        # Either must be there now (the scene chooses the case's camera: facs is the front,
+        # three_quarter and profile the side views), not only once the renders begin.
+        if "/" in v or v.endswith(".toml"):
+            scene = resolve_path(v, base)
+            _check(scene.is_file(), path, line, f"scene: no scene file {shown(v)}")
+            out["scene"] = str(scene)
+        else:
+            names = sorted(q.stem for q in scenes_dir().glob("*.toml"))
+            _check(v in names, path, line, f"scene: no scene {shown(v)}; expected a bundled scene "
+                                           f"({', '.join(names)}) or a .toml scene file")
+            out["scene"] = v
     if "rig" in table:
         v = table["rig"]
         _check(isinstance(v, str) and v, path, line, f"rig: expected a name file (.file), got {shown(v)}")
