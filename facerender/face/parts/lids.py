@@ -19,11 +19,9 @@ orbit's (from the upper lid crease to the lower lid's junction with the cheek,
   (:data:`THICKNESS` thick, a half circle) and back under the lid against the globe (the
   conjunctival side, :data:`BACK_DEGREES` long), so the lid has a real edge;
 - **the collision constraint**, every frame: no vertex but the seam's lies closer to the
-  globe's centre than its radius plus :data:`CLEARANCE` (:func:`clear_of_globe`), and no
-  point of a triangle closer than the radius plus :data:`TRIANGLE_CLEARANCE` (a coarse
-  tessellation's chords sag: their vertices move out). The globe is a sphere, so turning
-  it (gaze) changes nothing here. As the margins move, the sheet slides over the globe:
-  its angles change, its distance does not.
+  globe's centre than its radius plus :data:`CLEARANCE` (:func:`clear_of_globe`). The
+  globe is a sphere, so turning it (gaze) changes nothing here. As the margins move, the
+  sheet slides over the globe: its angles change, its distance does not.
 """
 
 from __future__ import annotations
@@ -36,8 +34,7 @@ from .base import Frame, Part
 from .eyerig import EyeDrive, LidState, eye_side
 from .rim import hole_loop
 
-__all__ = ["LidPart", "CarunclePart", "TearPart", "clear_of_globe", "to_globe", "from_globe", "THICKNESS", "CLEARANCE",
-           "TRIANGLE_CLEARANCE"]
+__all__ = ["LidPart", "CarunclePart", "TearPart", "clear_of_globe", "to_globe", "from_globe", "THICKNESS", "CLEARANCE"]
 
 #: The lid margin's thickness (anterior to posterior edge), mask units (about 1.3 mm at
 #: the mask's 92 mm a unit).
@@ -45,13 +42,6 @@ THICKNESS = 0.014
 #: How close any lid vertex may come to the globe's surface, mask units; the lid's back
 #: lies at this distance.
 CLEARANCE = 0.003
-#: How close any point of a lid triangle may come to it: the chords between vertices on the
-#: clearance shell sag toward the globe, by more where the skin's tessellation, and so the
-#: lid's, is coarse; :meth:`LidPart._keep_triangles_off` moves the vertices of the triangles
-#: that would come nearer out (none at the default density, where the least is 0.0027).
-TRIANGLE_CLEARANCE = CLEARANCE / 2
-#: Rounds of :meth:`LidPart._keep_triangles_off`.
-TRIANGLE_ROUNDS = 4
 #: Rows of the profile: from the rim to the margin's front edge, round the edge, and
 #: back under the lid.
 FRONT_ROWS, EDGE_ROWS, BACK_ROWS = 12, 4, 3
@@ -196,8 +186,6 @@ class LidPart(Part):
         v, u = np.meshgrid(np.linspace(0.0, 1.0, rows), np.arange(K) / K, indexing="ij")
         f = dict(loop=loop, upper=upper, s=s, order_upper=np.argsort(s[upper]), order_lower=np.argsort(s[~upper]),
                  quads=quads, faces=None, uv=np.stack([u.ravel(), v.ravel()], axis=1), rows=rows)
-        # the sheet's triangles, as :meth:`_faces` cuts the quads (in either winding)
-        f["triangles"] = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
         f["rest_rims"] = self._rims(f, el)
         f["end"], f["rest_corners"] = end, ((alpha[0], alpha[end]), (el[0], el[end]))
         # per column and per row, fixed: neighbours round the ring, the margin's taper,
@@ -295,7 +283,6 @@ class LidPart(Part):
         np.maximum(rho, back, out=rho)
         P = from_globe(alpha, el, rho, self.centre, self.lateral)  # (rows, K, 3)
         P[0] = A
-        self._keep_triangles_off(P, f["triangles"])
         N = self._normals(P, f)
         if f["faces"] is None:  # first sight of this tessellation: the front faces away from the globe
             mid = FRONT_ROWS // 2
@@ -308,55 +295,6 @@ class LidPart(Part):
             f["faces"] = self._faces(f["quads"], P, N)
         dtype = np.asarray(skin.positions).dtype
         return MeshShape(P.reshape(-1, 3).astype(dtype), N.reshape(-1, 3).astype(dtype), f["uv"], f["faces"])
-
-    def _keep_triangles_off(self, P: np.ndarray, triangles: np.ndarray) -> None:
-        """The triangles' collision constraint, in place on the sheet ``P`` (rows, K, 3): a
-        triangle any point of which lies nearer the globe's centre than its radius plus
-        :data:`TRIANGLE_CLEARANCE` has its vertices moved out along their rays from the
-        centre, scaled so that it lies at that distance (a triangle scaled about the
-        centre has its distance scaled alike), the largest scale a vertex's triangles ask;
-        the seam (row 0, the skin's) never moves. ``triangles``: the sheet's, as
-        :meth:`setup` cuts its quads (each quad's (a, b, b + K) first, then its
-        (a, b + K, a + K)).
-
-        Most triangles are cleared by a bound and never measured: a point ``sum w_i v_i``
-        of a triangle is ``sum w_i |v_i|^2 - sum w_i w_j |v_i - v_j|^2`` (squared) from the
-        centre, at least its nearest corner's less a third of its longest edge's."""
-        from ..clearance import closest_on_triangles
-
-        target = self.radius + TRIANGLE_CLEARANCE
-        flat = P.reshape(-1, 3)
-        for _ in range(TRIANGLE_ROUNDS):
-            # on the grid: the quads' edges (along a row, down a column, the diagonal the
-            # quad is cut along) and their corners' squared distances from the centre
-            d = P - self.centre
-            r2 = (d * d).sum(axis=-1)
-            nxt = np.roll(P, -1, axis=1)
-            row = ((nxt - P) ** 2).sum(axis=-1)  # (rows, K): (j, k) to (j, k + 1)
-            col = ((P[1:] - P[:-1]) ** 2).sum(axis=-1)  # (rows - 1, K): (j, k) to (j + 1, k)
-            diag = ((nxt[1:] - P[:-1]) ** 2).sum(axis=-1)  # (j, k) to (j + 1, k + 1)
-            r2n = np.roll(r2, -1, axis=1)
-            first = np.minimum(np.minimum(r2[:-1], r2n[:-1]), r2n[1:]) - np.maximum(
-                np.maximum(row[:-1], np.roll(col, -1, axis=1)), diag) / 3.0  # (a, b, b + K)
-            second = np.minimum(np.minimum(r2[:-1], r2n[1:]), r2[1:]) - np.maximum(
-                np.maximum(diag, row[1:]), col) / 3.0  # (a, b + K, a + K)
-            low = np.flatnonzero(np.concatenate([first.ravel(), second.ravel()]) < target * target)
-            if not len(low):
-                return
-            t = triangles[low]
-            q = closest_on_triangles(self.centre, flat[t[:, 0]], flat[t[:, 1]], flat[t[:, 2]]) - self.centre
-            dist = np.sqrt((q * q).sum(axis=1))
-            near = dist < target
-            if not near.any():
-                return
-            scale = np.ones(len(flat))
-            for k in range(3):
-                np.maximum.at(scale, t[near, k], target / np.maximum(dist[near], 1e-12))
-            scale[:P.shape[1]] = 1.0
-            moved = np.flatnonzero(scale > 1.0)
-            if not len(moved):
-                return
-            flat[moved] = self.centre + (flat[moved] - self.centre) * scale[moved, None]
 
     def _front_depth(self, f, A, normals, r0, a1, e1, r1) -> np.ndarray:
         """The front's distance from the globe's centre, rim (r0) to the margin's front
