@@ -53,21 +53,19 @@ def test_the_sweeps_faces_shape_as_the_whole_face(face):
                     np.testing.assert_array_equal(getattr(part, field), getattr(whole[name], field), err_msg=name)
 
 
-#: A skin coarser than the default: its lids' chords between vertices on the clearance shell
-#: sag into the globe (a known limit, docs/skin.md: 0.0009 clear at 3,000 vertices, -0.0014
-#: at 1,000, -0.0088 at 300), so the sweep there is expected to fail until the lids keep
-#: whole triangles off.
+#: A skin coarser than the default: its lids' chords between vertices on the clearance
+#: shell sag furthest (before the lids grew their shell for it, 1,000 vertices cut the
+#: globes by 0.0014, 300 by 0.0088).
 COARSE = 300
 
 
-@pytest.mark.parametrize("density", [None, pytest.param(COARSE, marks=pytest.mark.xfail(
-    strict=True, reason="coarse skins' lid triangles sag into the globes (docs/skin.md)"))], ids=["default", "coarse"])
+@pytest.mark.parametrize("density", [None, COARSE], ids=["default", "coarse"])
 def test_lids_never_cut_the_globes(face, rig, density, record_property):
     """Every lid and gaze AU alone and in pairs (at A-E together, and A with E crossed):
     no lid, caruncle or tear-line triangle comes nearer its globe's centre than the radius
     (the exact point-triangle distance; tolerance COLLISION_CLEARANCE_MIN), and no vertex
     nearer than the constraint's radius + CLEARANCE (float32 positions: less 1e-6 of it);
-    at the default density (and, failing as known, on a coarse skin)."""
+    at the default density and on a coarse skin."""
     aus = lid_sweep_aus(rig)
     assert LID_AUS <= set(aus)
     poses = sweep(aus)

@@ -180,5 +180,6 @@ BROW_MATTE_MIN = 0.2
 # The least clearance a lid triangle keeps from its globe and a lip triangle from a crown
 # over the sweeps (mask units). Zero: no tolerance, touching is the limit. The measure is
 # exact in float64 (the lids' float32 positions are rounded by ~3e-8; the sweeps' least
-# clearances are 0.0027 (lids, the default skin) and 0.0102 (lips), far above either).
+# clearances are 0.0027 (lids, the default skin; 0.0015 on a coarse one: the lids' triangle
+# constraint) and 0.0102 (lips), far above either).
 COLLISION_CLEARANCE_MIN = 0.0

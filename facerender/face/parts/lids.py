@@ -19,8 +19,10 @@ orbit's (from the upper lid crease to the lower lid's junction with the cheek,
   (:data:`THICKNESS` thick, a half circle) and back under the lid against the globe (the
   conjunctival side, :data:`BACK_DEGREES` long), so the lid has a real edge;
 - **the collision constraint**, every frame: no vertex but the seam's lies closer to the
-  globe's centre than its radius plus :data:`CLEARANCE` (:func:`clear_of_globe`). The
-  globe is a sphere, so turning it (gaze) changes nothing here. As the margins move, the
+  globe's centre than its radius plus :data:`CLEARANCE` (:func:`clear_of_globe`), and no
+  point of a triangle closer than the radius plus :data:`TRIANGLE_CLEARANCE` (on a coarse
+  skin the chords sag: the back shell is rebuilt further out, :meth:`LidPart._shell_for`).
+  The globe is a sphere, so turning it (gaze) changes nothing here. As the margins move, the
   sheet slides over the globe: its angles change, its distance does not.
 """
 
@@ -34,7 +36,8 @@ from .base import Frame, Part
 from .eyerig import EyeDrive, LidState, eye_side
 from .rim import hole_loop
 
-__all__ = ["LidPart", "CarunclePart", "TearPart", "clear_of_globe", "to_globe", "from_globe", "THICKNESS", "CLEARANCE"]
+__all__ = ["LidPart", "CarunclePart", "TearPart", "clear_of_globe", "to_globe", "from_globe", "THICKNESS", "CLEARANCE",
+           "TRIANGLE_CLEARANCE"]
 
 #: The lid margin's thickness (anterior to posterior edge), mask units (about 1.3 mm at
 #: the mask's 92 mm a unit).
@@ -45,6 +48,13 @@ CLEARANCE = 0.003
 #: Rows of the profile: from the rim to the margin's front edge, round the edge, and
 #: back under the lid.
 FRONT_ROWS, EDGE_ROWS, BACK_ROWS = 12, 4, 3
+#: How close any point of a lid triangle may come to the globe's surface: the chords between
+#: vertices on the clearance shell sag toward the globe, the more where the skin's
+#: tessellation, and so the lid's, is coarse; there the shell grows (:meth:`LidPart._shell_for`;
+#: on the default skin it never does, the least being 0.0027).
+TRIANGLE_CLEARANCE = CLEARANCE / 2
+#: Rounds of growing the shell.
+SHELL_ROUNDS = 4
 #: How far the lid's back runs from the margin under the lid, degrees.
 BACK_DEGREES = 14.0
 #: The caruncle: half its width and height (degrees on the globe; its centre that far
@@ -186,6 +196,8 @@ class LidPart(Part):
         v, u = np.meshgrid(np.linspace(0.0, 1.0, rows), np.arange(K) / K, indexing="ij")
         f = dict(loop=loop, upper=upper, s=s, order_upper=np.argsort(s[upper]), order_lower=np.argsort(s[~upper]),
                  quads=quads, faces=None, uv=np.stack([u.ravel(), v.ravel()], axis=1), rows=rows)
+        # the sheet's triangles, as :meth:`_faces` cuts the quads (in either winding)
+        f["triangles"] = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
         f["rest_rims"] = self._rims(f, el)
         f["end"], f["rest_corners"] = end, ((alpha[0], alpha[end]), (el[0], el[end]))
         # per column and per row, fixed: neighbours round the ring, the margin's taper,
@@ -259,30 +271,38 @@ class LidPart(Part):
         # join), round: a half circle about (ca, ce, cr), t/2 back from the tip
         half = f["half_thickness"]
         back = self.radius + CLEARANCE
-        ca, ce, cr = a_m - ia * half * f["deg"], e_m - ie * half * f["deg"], back + half
-        rows = f["rows"]
-        alpha, el, rho = (np.empty((rows, K)) for _ in range(3))
-        F, E = FRONT_ROWS + 1, FRONT_ROWS + 1 + EDGE_ROWS
-        # front: rim -> the margin's front edge
-        lin = f["lin"]
-        alpha[:F] = a_rim + (ca - a_rim) * lin
-        el[:F] = e_rim + (ce - e_rim) * lin
-        rho[:F] = self._front_depth(f, A, n_skin, r_rim, ca, ce, cr + half)
-        # round the edge: from the front through the tip to the back
-        sin_psi, cos_psi = f["psi"]
-        alpha[F:E] = ca + ia * (half * f["deg"]) * sin_psi
-        el[F:E] = ce + ie * (half * f["deg"]) * sin_psi
-        rho[F:E] = cr + half * cos_psi
-        # back: under the lid, against the globe, shorter toward the corners
-        tb = f["back"]
-        alpha[E:] = ca - ia * tb
-        el[E:] = ce - ie * tb
-        rho[E:] = back
-        # the collision constraint: nothing closer to the globe's centre than its radius
-        # plus CLEARANCE (rho clamped: each point moved out along its ray from the centre)
-        np.maximum(rho, back, out=rho)
-        P = from_globe(alpha, el, rho, self.centre, self.lateral)  # (rows, K, 3)
-        P[0] = A
+        for _ in range(SHELL_ROUNDS):
+            ca, ce, cr = a_m - ia * half * f["deg"], e_m - ie * half * f["deg"], back + half
+            rows = f["rows"]
+            alpha, el, rho = (np.empty((rows, K)) for _ in range(3))
+            F, E = FRONT_ROWS + 1, FRONT_ROWS + 1 + EDGE_ROWS
+            # front: rim -> the margin's front edge
+            lin = f["lin"]
+            alpha[:F] = a_rim + (ca - a_rim) * lin
+            el[:F] = e_rim + (ce - e_rim) * lin
+            rho[:F] = self._front_depth(f, A, n_skin, r_rim, ca, ce, cr + half)
+            # round the edge: from the front through the tip to the back
+            sin_psi, cos_psi = f["psi"]
+            alpha[F:E] = ca + ia * (half * f["deg"]) * sin_psi
+            el[F:E] = ce + ie * (half * f["deg"]) * sin_psi
+            rho[F:E] = cr + half * cos_psi
+            # back: under the lid, against the globe, shorter toward the corners
+            tb = f["back"]
+            alpha[E:] = ca - ia * tb
+            el[E:] = ce - ie * tb
+            rho[E:] = back
+            # the collision constraint: nothing closer to the globe's centre than its radius
+            # plus CLEARANCE (rho clamped: each point moved out along its ray from the centre)
+            np.maximum(rho, back, out=rho)
+            P = from_globe(alpha, el, rho, self.centre, self.lateral)  # (rows, K, 3)
+            P[0] = A
+            # the triangles' constraint: the sheet's back (and the margin's edge round it)
+            # further out where a chord between vertices on the shell would come nearer the
+            # globe than TRIANGLE_CLEARANCE (coarse tessellations)
+            grown = self._shell_for(P, back, f["triangles"])
+            if grown <= back:
+                break
+            back = grown
         N = self._normals(P, f)
         if f["faces"] is None:  # first sight of this tessellation: the front faces away from the globe
             mid = FRONT_ROWS // 2
@@ -295,6 +315,43 @@ class LidPart(Part):
             f["faces"] = self._faces(f["quads"], P, N)
         dtype = np.asarray(skin.positions).dtype
         return MeshShape(P.reshape(-1, 3).astype(dtype), N.reshape(-1, 3).astype(dtype), f["uv"], f["faces"])
+
+    def _shell_for(self, P: np.ndarray, back: float, triangles: np.ndarray) -> float:
+        """The radius the lid's back must have so that no triangle of the sheet ``P``
+        (rows, K, 3), built with its back at ``back``, comes nearer the globe's centre
+        than its radius plus :data:`TRIANGLE_CLEARANCE`: ``back`` when none does, else
+        ``back`` grown by the largest ``target / distance`` of those that do (a triangle
+        on the shell scales with it). Most triangles are cleared by a bound and never
+        measured: a point ``sum w_i v_i`` of a triangle is ``sum w_i |v_i|^2 - sum w_i w_j
+        |v_i - v_j|^2`` (squared) from the centre, at least its nearest corner's less a
+        third of its longest edge's. ``triangles``: as :meth:`setup` cuts the quads."""
+        from ..clearance import closest_on_triangles
+
+        target = self.radius + TRIANGLE_CLEARANCE
+        t2 = target * target
+        d = P - self.centre
+        r2 = np.einsum("ijk,ijk->ij", d, d)
+        nxt = np.concatenate([P[:, 1:], P[:, :1]], axis=1)  # (j, k + 1)
+        e = nxt - P
+        row = np.einsum("ijk,ijk->ij", e, e)  # (j, k) to (j, k + 1)
+        e = P[1:] - P[:-1]
+        col = np.einsum("ijk,ijk->ij", e, e)  # (j, k) to (j + 1, k)
+        e = nxt[1:] - P[:-1]
+        diag = np.einsum("ijk,ijk->ij", e, e)  # (j, k) to (j + 1, k + 1)
+        r2n = np.concatenate([r2[:, 1:], r2[:, :1]], axis=1)
+        coln = np.concatenate([col[:, 1:], col[:, :1]], axis=1)
+        first = np.minimum(np.minimum(r2[:-1], r2n[:-1]), r2n[1:]) - np.maximum(
+            np.maximum(row[:-1], coln), diag) / 3.0  # (a, b, b + K)
+        second = np.minimum(np.minimum(r2[:-1], r2n[1:]), r2[1:]) - np.maximum(
+            np.maximum(diag, row[1:]), col) / 3.0  # (a, b + K, a + K)
+        if first.min() >= t2 and second.min() >= t2:
+            return back
+        low = np.flatnonzero(np.concatenate([first.ravel(), second.ravel()]) < t2)
+        flat = P.reshape(-1, 3)
+        t = triangles[low]
+        q = closest_on_triangles(self.centre, flat[t[:, 0]], flat[t[:, 1]], flat[t[:, 2]]) - self.centre
+        dist = np.sqrt((q * q).sum(axis=1)).min()
+        return back if dist >= target else back * target / max(dist, 1e-12) * (1.0 + 1e-9)
 
     def _front_depth(self, f, A, normals, r0, a1, e1, r1) -> np.ndarray:
         """The front's distance from the globe's centre, rim (r0) to the margin's front
