@@ -13,9 +13,10 @@ from that border vertex to a ring at the bottom of the neck through the control 
         neck), along the arc of directions from A to the neck ring, seen from the head's
         centre; fixed.
 
-Per frame only A and B move, with the mask: a jaw drop lowers the chin and the skin
-under it stretches to the throat. The neck ring is where the head ends (under the
-frame of every bundled camera).
+Per frame A and B move with the mask, and the guides under the chin and over the jaw's
+ramus turn with the jaw joint by a share fading toward the throat (AU26/AU27: the skin
+under the chin follows the jaw down, without folds). The neck ring is where the head ends
+(under the frame of every bundled camera) and never moves.
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ JAW_SHARE = (0.85, 0.6, 0.35, 0.15, 0.0, 0.0)
 #: to this height (the ramus, below the ear).
 SIDE_JAW_SHARE = (0.7, 0.4, 0.15, 0.0, 0.0, 0.0)
 SIDE_JAW_TOP = -0.45
-#: Below this height the head is the neck (where the curves still cross: a known fold).
+#: Below this height the head is the neck (the guides there run down it, off the rest head).
 NECK_TOP = -1.45
 
 
