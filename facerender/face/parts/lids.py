@@ -79,17 +79,22 @@ def from_globe(alpha, el, rho, centre: np.ndarray, lateral: float) -> np.ndarray
 
 def clear_of_globe(points: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
     """The collision constraint: every point closer than ``radius`` to ``centre`` moved out
-    along its ray from the centre onto that sphere; others as they are. (N, 3) -> (N, 3).
+    along its ray from the centre onto that sphere (one at the centre itself, which has no
+    ray, straight out of the face: -y); others as they are. (N, 3) -> (N, 3).
 
-    >>> clear_of_globe(np.array([[0.0, 0.5, 0.0], [0.0, 2.0, 0.0]]), np.zeros(3), 1.0).tolist()
-    [[0.0, 1.0, 0.0], [0.0, 2.0, 0.0]]
+    >>> clear_of_globe(np.array([[0.0, 0.5, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 0.0]]), np.zeros(3), 1.0).tolist()
+    [[0.0, 1.0, 0.0], [0.0, 2.0, 0.0], [0.0, -1.0, 0.0]]
     """
     d = points - centre
     r = np.sqrt((d * d).sum(axis=-1, keepdims=True))
     inside = r < radius
     if not inside.any():
         return points
-    return np.where(inside, centre + d * (radius / np.maximum(r, 1e-12)), points)
+    out = np.where(inside, centre + d * (radius / np.maximum(r, 1e-12)), points)
+    at_centre = (r <= 1e-12)[..., 0]
+    if at_centre.any():
+        out[at_centre] = centre + np.array([0.0, -radius, 0.0])
+    return out
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -358,14 +363,18 @@ class LidPart(Part):
         """
         f = self._setup_for(frame.shapes["skin"])
         K = len(f["loop"])
-        P = np.asarray(frame.shapes[self.name].positions, np.float64).reshape(-1, K, 3)
-        end = f["end"]
-        cols = np.arange(end + 1) if upper else np.r_[end:K, 0]
-        order = np.argsort(f["s"][cols], kind="stable")
-        cols, sc = cols[order], f["s"][cols][order]
+        P = np.asarray(frame.shapes[self.name].positions).reshape(-1, K, 3)
+        key = ("margin", bool(upper))
+        if key not in f:  # fixed per tessellation: the margin's columns in order of s
+            end = f["end"]
+            cols = np.arange(end + 1) if upper else np.r_[end:K, 0]
+            order = np.argsort(f["s"][cols], kind="stable")
+            f[key] = (cols[order], f["s"][cols][order])
+        cols, sc = f[key]
 
-        def at(rows_xyz, q):
-            return np.stack([np.interp(q, sc, rows_xyz[cols, i]) for i in range(3)], axis=1)
+        def at(row_xyz, q):
+            xyz = np.asarray(row_xyz[cols], np.float64)
+            return np.stack([np.interp(q, sc, xyz[:, i]) for i in range(3)], axis=1)
 
         s = np.asarray(s, np.float64)
         points = at(P[FRONT_ROWS + 1 if row is None else int(row)], s)
