@@ -44,7 +44,17 @@ def cells(sheet, row):
     return sheet[y:y + h, x:x + w], sheet[ry:ry + rh, rx:rx + rw]
 
 
-def test_sheet_pairs_framed_by_face_box(tmp_path, capsys):
+def test_sheet_pairs_framed_by_face_box(tmp_path, capsys, monkeypatch):
+    """The render's face box is found by its outline, as the photograph's is: the mask
+    alone (with the head and neck its outline is the head's, not the face's; the framing
+    itself uses the skin's projected box either way)."""
+    from faces import mask_alone
+    from facerender.face import Face
+    from facerender.files.rig import load_rig
+    from facerender.lookdev.stills import StillRenderer
+
+    face = mask_alone(Face(load_rig()))
+    monkeypatch.setattr(StillRenderer, "face", lambda self, namefile=None: face)
     # Faces of the mask's proportions at different sizes and places in different frames.
     shots = [("neutral", (240, 300), (55, 60, 185, 240)), ("1+2", (300, 240), (150, 30, 280, 210)),
              ("4B", (200, 200), (30, 50, 102, 150)), ("L12", (260, 320), (20, 100, 166, 302))]

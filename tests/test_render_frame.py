@@ -175,11 +175,11 @@ class TestRenderedFrame:
         assert blur[seen].mean() > 2 * noise[seen].mean()
 
     def test_depth_of_field_focuses_on_the_eyes(self, face):
-        from facerender.face import Face
+        from faces import mask_alone
         from facerender.render.renderer import FaceRenderer
 
         # the mask without the head, so the chin is a silhouette against the backdrop
-        face = Face(face.rig, face.density, [p for p in face.parts if p.name not in ("head", "ear_l", "ear_r")])
+        face = mask_alone(face)
         r = FaceRenderer(face, self.settings(fstop=2.0))
         eye = r.eyes.mean(axis=0)
         axis = np.asarray(r.camera.target) - np.asarray(r.camera.origin)

@@ -55,9 +55,9 @@ def open_scene(tmp_path):
 class TestFraming:
     def test_face_in_frame_and_lit(self, face, open_scene):
         # the mask alone: the head's neck runs out of every frame, by design
-        from facerender.face import Face
+        from faces import mask_alone
 
-        face = Face(face.rig, face.density, [p for p in face.parts if p.name not in ("head", "ear_l", "ear_r")])
+        face = mask_alone(face)
         r = FaceRenderer(face, RenderSettings(scene=open_scene, **TINY))
         rgba, _, _ = r.render_pose(poses()[2])
         alpha = rgba[..., 3]

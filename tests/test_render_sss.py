@@ -43,11 +43,11 @@ class TestSSSRender:
     def test_backlit_rims_glow(self, face):
         """Lit only from behind, the film skin's front is dark; the sss skin's rims (the
         border and the openings, where the shell is one wall thick) let the light through."""
-        from facerender.face import Face
+        from faces import mask_alone
         from facerender.render.frame import render_frame
 
         # the mask alone: with the head its border is no rim (the head's shell continues it)
-        face = Face(face.rig, face.density, [p for p in face.parts if p.name not in ("head", "ear_l", "ear_r")])
+        face = mask_alone(face)
         images = {}
         for sss in (False, True):
             r = renderer(face, scene=BACKLIT, sss=sss)
