@@ -156,8 +156,9 @@ def test_the_renderer_turns_the_globes_in_place(mitsuba_variant, face, rig):
 
     g = next(e for e in rig.mask.eyes if e.name == "eye_l")
     cam = Camera(tuple(np.add(g.center, (0.0, -2.5, 0.0))), tuple(g.center), (0, 0, 1), 9.0)
-    # without the lashes, whose dark strands would pull the iris' centre about
-    bare = Face(rig, DENSITY, parts=[p for p in face.parts if not p.name.startswith("lashes")])
+    # without the lashes and brows, whose dark strands would pull the iris' centre about
+    # (the brows, lowered to the canonical face's, now reach into this close frame)
+    bare = Face(rig, DENSITY, parts=[p for p in face.parts if not p.name.startswith(("lashes", "brow"))])
     face = bare
     r = FaceRenderer(face, RenderSettings(width=48, height=48, spp=4, scene="facs", adaptive=False), camera=cam)
 
