@@ -93,14 +93,21 @@ def _bitmap(mi, array, wrap="clamp", to_uv=None):
     return mi.load_dict(d)
 
 
+def _oil_weights(oil):
+    """(specular strength, the sharp lobe's weight) for the oil map's value(s): an oily skin
+    shines more, and more sharply."""
+    return 0.55 + 0.45 * oil, 0.10 + 0.30 * oil
+
+
 def film_skin_bsdf(maps, wrinkle_map: np.ndarray) -> dict:
     """The film skin's ``mi.load_dict`` dict from its maps (:class:`.skin_maps.SkinMaps`)
     and a first wrinkle normal map ((H, W, 3), flat at rest)."""
     import mitsuba as mi
 
     albedo = _bitmap(mi, np.clip(maps.albedo * DIFFUSE_GAIN, 0.0, 0.95))
-    spec = _bitmap(mi, (0.55 + 0.45 * maps.oil)[..., None])
-    sharp = _bitmap(mi, (0.10 + 0.30 * maps.oil)[..., None])
+    spec_w, sharp_w = _oil_weights(maps.oil)
+    spec = _bitmap(mi, spec_w[..., None])
+    sharp = _bitmap(mi, sharp_w[..., None])
 
     core = _lobes(albedo, spec, sharp)
     ru, rv = maps.pore_repeat
@@ -137,16 +144,17 @@ def _lobes(albedo, spec=1.0, sharp=0.25) -> dict:
     return {"type": "blendbsdf", "weight": weight, "broad": lobe(BROAD_ALPHA), "sharp": lobe(SHARP_ALPHA)}
 
 
+#: The lids' colour where no skin seam gives one (:meth:`FilmLook.seam_colour`).
+FILM_LID_ALBEDO = (0.60, 0.40, 0.34)
+
 #: material name -> builder(scene spec, shape, variant) for the film look's other parts,
 #: under the names the face-parts issue gives them (lids, lips, teeth, gums, tongue):
 #: measured-looking colours (linear Rec.709) and roughness; enamel's IOR 1.54. A material
 #: not named here keeps its :data:`facerender.render.materials.MATERIALS` builder: the
 #: brows and lashes are curves on Mitsuba's hair BSDF in every look (one hair model;
 #: its pigments, :data:`~facerender.render.materials.BROW_PIGMENT`, set their colour).
-#: The lids' colour where no skin seam gives one (:meth:`FilmLook.seam_colour`).
-FILM_LID_ALBEDO = (0.60, 0.40, 0.34)
+#: (The lids are skin: :meth:`FilmLook.bsdf` gives them the skin's lobes.)
 FILM_MATERIALS: dict = {
-    "lid": _film(FILM_LID_ALBEDO, 0.40),
     "lip": _film((0.47, 0.20, 0.20), 0.25),
     "teeth": _film((0.80, 0.76, 0.66), 0.15, 1.54),
     "gums": _film((0.55, 0.22, 0.24), 0.20),
@@ -236,8 +244,7 @@ class FilmLook:
         as the skin beside it (:meth:`seam_colour`), else ``fallback``'s colour."""
         seam = self.seam_colour(part)
         albedo, oil = (np.asarray(fallback, np.float64), 0.25) if seam is None else seam
-        return {"type": "twosided", "material": _lobes(np.clip(albedo * DIFFUSE_GAIN, 0, 0.95), 0.55 + 0.45 * oil,
-                                                       0.10 + 0.30 * oil)}
+        return {"type": "twosided", "material": _lobes(np.clip(albedo * DIFFUSE_GAIN, 0, 0.95), *_oil_weights(oil))}
 
     def medium(self, part) -> dict | None:
         """The interior medium dict of a shelled part (``sss``), else None."""
