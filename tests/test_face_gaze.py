@@ -92,7 +92,10 @@ class TestLookAt:
                 want = np.subtract(at, g.center)
                 want /= np.linalg.norm(want)
                 got = np.asarray(shape[g.name].forward)
-                assert np.degrees(np.arccos(min(1.0, float(got @ want)))) < GAZE_ATOL_DEG, (k, g.name)
+                # the angle from its sine and cosine: arccos of a dot product cannot tell
+                # angles under ~1e-6 degrees apart (one ulp below 1.0 is 1.2e-6 degrees)
+                angle = np.degrees(np.arctan2(np.linalg.norm(np.cross(got, want)), float(got @ want)))
+                assert angle < GAZE_ATOL_DEG, (k, g.name)
         for k in (0, f0, f3):
             assert face.shape(frames[k])["eye_l"].forward == (0.0, -1.0, 0.0)
 

@@ -44,7 +44,8 @@ def mirrored(P):
 class TestDefaultMask:
     def test_file_is_what_the_sculpt_makes(self, patch):
         fresh = sculpt_default()
-        np.testing.assert_array_equal(fresh.control_points, patch.control_points)
+        # to the last bits numpy's libm gives (its versions differ by an ulp or two)
+        np.testing.assert_allclose(fresh.control_points, patch.control_points, rtol=0, atol=1e-14)
         assert fresh.ties == patch.ties
 
     def test_grid_12_by_16(self, patch):
