@@ -104,6 +104,15 @@ class SceneSphere:
         params[f"{self.name}.to_world"] = self.transform(shape)
 
 
+#: Every ``linearcurve`` holds a multiple of this many segments (the rest are hidden
+#: stubs). Mitsuba's linearcurve bakes its segment count into the render kernel as a
+#: constant, and Dr.Jit's merging of the shapes' look-alike intersection routines then
+#: varies from render to render when the counts differ (brows 1,600 segments, lashes 400
+#: and 200): the kernel differed on every frame of one pose and LLVM compiled it again,
+#: ~2.2 s a frame. With one count the kernel is one kernel.
+CURVE_SEGMENTS = 2048
+
+
 class SceneCurves:
     """Strands (a :class:`~facerender.face.geometry.StrandShape`) as one Mitsuba
     ``linearcurve`` shape: straight segments between the strands' points, round, the radius
@@ -113,7 +122,9 @@ class SceneCurves:
 
     Mitsuba reads curves only from a file: the first frame's strands are written to a
     temporary file, loaded and the file deleted; per frame ``<name>.control_points``
-    (x, y, z, radius per point) is set in place.
+    (x, y, z, radius per point) is set in place. The shape's segments are padded to a
+    multiple of :data:`CURVE_SEGMENTS` with one-segment stubs of radius 0 at the first
+    strand's root (no ray hits them).
 
     Parameters
     ----------
@@ -131,12 +142,19 @@ class SceneCurves:
 
         self.name = name
         points = np.asarray(shape.points, np.float64)
-        self.count = points.shape[0] * points.shape[1]
+        self.strands, self.per_strand = points.shape[:2]
+        segments = self.strands * (self.per_strand - 1)
+        self.stubs = -segments % CURVE_SEGMENTS
+        self.count = self.strands * self.per_strand + 2 * self.stubs
         with tempfile.TemporaryDirectory(prefix="facerender-curves-") as d:
             path = os.path.join(d, f"{name}.txt")
             with open(path, "w", encoding="ascii") as f:
                 for strand, radii in zip(points, np.asarray(shape.radii, np.float64)):
                     np.savetxt(f, np.column_stack([strand, radii]), fmt="%.9g")
+                    f.write("\n")
+                stub = np.column_stack([np.repeat(points[:1, 0], 2, axis=0), np.zeros(2)])
+                for _ in range(self.stubs):
+                    np.savetxt(f, stub, fmt="%.9g")
                     f.write("\n")
             self.shape = mi.load_dict({"type": "linearcurve", "id": name, "filename": path, "bsdf": bsdf})
         self.float_type = type(mi.traverse(self.shape)["control_points"])
@@ -147,9 +165,12 @@ class SceneCurves:
     def set(self, params, shape) -> None:
         pr = np.concatenate([np.asarray(shape.points, np.float32), np.asarray(shape.radii, np.float32)[..., None]],
                             axis=-1)
-        if pr.shape[0] * pr.shape[1] != self.count:
-            raise ValueError(f"{self.name}: expected {self.count} strand points, got {pr.shape[0] * pr.shape[1]}")
-        params[f"{self.name}.control_points"] = self.float_type(np.ascontiguousarray(pr).ravel())
+        if pr.shape[:2] != (self.strands, self.per_strand):
+            raise ValueError(f"{self.name}: expected {self.strands} strands of {self.per_strand} points, "
+                             f"got {pr.shape[0]} of {pr.shape[1]}")
+        stubs = np.zeros((2 * self.stubs, 4), np.float32)
+        stubs[:, :3] = pr[0, 0, :3]
+        params[f"{self.name}.control_points"] = self.float_type(np.concatenate([pr.reshape(-1, 4), stubs]).ravel())
 
 
 class MeshUpdater:
