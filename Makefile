@@ -38,8 +38,10 @@ $(NODE_STAMP): package.json
 demo: setup
 	$(BIN)/facerender render data/scripts/demo.scr --out out/demo --preset preview
 
+# Two processes (pytest-xdist), a test file each at a time: the files' module fixtures (an
+# export, a stimulus set, a cluster) are built once. On two cores 918 s -> 665 s.
 test: setup browser node
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --maxprocesses 4 --dist loadfile
 
 # The Cycles comparison (bench/bench_cycles.py) runs Blender's bpy 4.5 in its own venv: bpy
 # pins numpy < 2, which our colour-science does not take. pyoidn: the bench's denoised rows.

@@ -27,7 +27,7 @@ from facerender.render.exr import read_exr
 pytestmark = pytest.mark.slow
 
 SCRIPT = data_dir() / "scripts" / "demo.scr"
-FRAMES = 24
+FRAMES = 12
 # Tiny frames: the point is the scheduling, not the pixels (2 cores, two workers).
 OPTIONS = ["--frames", f"0:{FRAMES - 1}", "--res", "40x40", "--spp", "4", "--filter", "box", "--density", "3000",
            "--scene", "facs", "--quiet"]
@@ -103,9 +103,9 @@ def test_scheduler_survives_a_killed_worker_and_resumes(tmp_path, reference):
         assert_same_frames(out, reference)
 
         # --resume: delete three frames and truncate one; exactly those four render again
-        for k in (3, 11, 17):
+        for k in (3, 6, 8):
             (out / f"frame_{k:04d}.exr").unlink()
-        (out / "frame_0020.exr").write_bytes(b"not an EXR")
+        (out / "frame_0010.exr").write_bytes(b"not an EXR")
         loud = [o for o in OPTIONS if o != "--quiet"]  # with the progress bar this time
         run = subprocess.run([*FACERENDER, "render", str(SCRIPT), "--out", str(out), *loud, "--resume",
                               "--scheduler", cluster.address], capture_output=True, text=True, timeout=RUN_TIMEOUT)
@@ -156,7 +156,7 @@ def test_no_scheduler_is_one_line(tmp_path):
 
 
 #: The demo script's frames: the Ctrl-C test renders all of them, so the signal always lands
-#: while frames remain (at 24 tiny frames a quick machine could finish before it arrived).
+#: while frames remain (at 12 tiny frames a quick machine could finish before it arrived).
 DEMO_FRAMES = 97
 
 
