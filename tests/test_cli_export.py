@@ -54,10 +54,21 @@ def demo_usd(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def demo_glb(tmp_path_factory):
+def demo_glb_run(tmp_path_factory):
+    """The demo exported to glTF once: (the file, what the command printed)."""
+    import contextlib
+    import io
+
     out = tmp_path_factory.mktemp("export") / "demo.glb"
-    assert run("export", "--out", out, "--script", DEMO, "--density", DENSITY, "--quiet", "--arkit") == 0
-    return out
+    said = io.StringIO()
+    with contextlib.redirect_stdout(said):
+        assert run("export", "--out", out, "--script", DEMO, "--density", DENSITY, "--quiet", "--arkit") == 0
+    return out, said.getvalue()
+
+
+@pytest.fixture(scope="module")
+def demo_glb(demo_glb_run):
+    return demo_glb_run[0]
 
 
 def demo_frames(rig) -> int:
@@ -151,10 +162,8 @@ class TestExportCommand:
         assert run("export", "--out", tmp_path / "x.glb", "--format", "usd") == 2
         assert "does not match" in capsys.readouterr().err
 
-    def test_reports_the_blend_error(self, tmp_path, capsys):
-        assert run("export", "--out", tmp_path / "d.glb", "--script", DEMO, "--density", DENSITY, "--quiet") == 0
-        out = capsys.readouterr().out
-        assert re.search(r"max vertex error [0-9.e-]+ mask units", out)
+    def test_reports_the_blend_error(self, demo_glb_run):
+        assert re.search(r"max vertex error [0-9.e-]+ mask units", demo_glb_run[1])
 
 
 OPENFACE_AUS = (1, 2, 4, 5, 6, 7, 9, 10, 12, 14, 15, 17, 20, 23, 25, 26, 45)

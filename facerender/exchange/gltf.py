@@ -1,6 +1,6 @@
 """Write an :class:`~.asset.Asset` as glTF 2.0 (.gltf with an embedded buffer, or .glb).
 
-The file (Khronos glTF 2.0 specification; serialised with pygltflib)::
+The file (Khronos glTF 2.0 specification; the JSON and the .glb container written here)::
 
     scene 0
       node "Face"       rotation -90 deg about x (the mask's z-up to glTF's y-up, the face
@@ -25,7 +25,8 @@ image's top row, as the patch's.
 from __future__ import annotations
 
 import base64
-import warnings
+import json
+import struct
 from pathlib import Path
 
 import numpy as np
@@ -36,7 +37,7 @@ from .asset import METERS_PER_UNIT, Asset
 from .blendshapes import level_mix
 from .textures import png_bytes
 
-__all__ = ["GLTF_SUFFIXES", "write_gltf", "target_names", "morph_weights", "vertex_tangents", "Y_UP"]
+__all__ = ["GLTF_SUFFIXES", "write_gltf", "glb_bytes", "target_names", "morph_weights", "vertex_tangents", "Y_UP"]
 
 GLTF_SUFFIXES = (".gltf", ".glb")
 #: The root node's rotation (x, y, z, w): -90 degrees about x, (x, y, z) -> (x, z, -y).
@@ -231,29 +232,49 @@ def _document(asset: Asset) -> tuple[dict, bytes]:
     return doc, blob
 
 
+def _json_value(value):
+    """numpy's scalars and arrays as JSON numbers and lists (json.dumps' ``default``)."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"not JSON: {type(value).__name__}")
+
+
+def _json_bytes(doc: dict) -> bytes:
+    return json.dumps(doc, separators=(",", ":"), allow_nan=False, default=_json_value).encode("utf-8")
+
+
+def glb_bytes(doc: dict, blob: bytes) -> bytes:
+    """The binary container (glTF 2.0, section 4.4 "GLB File Format Specification"): the
+    12-byte header (magic "glTF", version 2, total length), then the JSON chunk padded
+    with spaces and the BIN chunk padded with zeros, each to a multiple of 4 bytes (the
+    buffer's byteLength stays the unpadded length, as the specification allows)."""
+    text = _json_bytes(doc)
+    text += b" " * (-len(text) % 4)
+    blob = bytes(blob) + b"\0" * (-len(blob) % 4)
+    body = struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(blob), 0x004E4942) + blob
+    return struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body
+
+
 def write_gltf(path, asset: Asset) -> Path:
     """Write ``asset`` as .gltf (one JSON file, the buffer a data URI) or .glb; atomically.
+
+    The document is written as it is built, not through pygltflib's dataclasses: its
+    ``GLTF2.from_dict`` took 21.6 s of a 32.8 s export of the default face (28,000
+    accessor and target objects decoded one by one); pygltflib still reads the files
+    back in the tests.
 
     Returns
     -------
     Path
     """
-    import pygltflib
-
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in GLTF_SUFFIXES:
         raise InputError(f"a glTF file ends in .gltf or .glb, got {path.name!r}")
     doc, blob = _document(asset)
-    if suffix == ".gltf":
-        doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(blob).decode("ascii")
-    with warnings.catch_warnings():  # dataclasses_json: an image in a bufferView has no uri (valid glTF)
-        warnings.simplefilter("ignore", RuntimeWarning)
-        gltf = pygltflib.GLTF2.from_dict(doc)
-    for acc in gltf.accessors:  # pygltflib defaults byteOffset to 0; a sparse accessor has none
-        if acc.bufferView is None:
-            acc.byteOffset = None
     if suffix == ".glb":
-        gltf.set_binary_blob(blob)
-        return write_bytes(path, b"".join(gltf.save_to_bytes()))
-    return write_text(path, gltf.to_json())
+        return write_bytes(path, glb_bytes(doc, blob))
+    doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(blob).decode("ascii")
+    return write_text(path, _json_bytes(doc).decode("utf-8"))
