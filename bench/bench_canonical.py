@@ -7,6 +7,10 @@ to the canonical model's vertices (``bench/data/canonical_face_model.obj``; land
 is vertex i) with a similarity transform (Umeyama). Prints the RMS in inter-ocular
 distances, over all landmarks and per region (``bench/data/facemesh_regions.json``).
 
+Each face is rendered with :data:`SEEDS` sampler seeds and the mean and the spread are
+printed: FaceMesh's landmarks move with the render's noise (at 16 spp the outline's RMS
+ranged 0.068-0.074 over four seeds of one face), so one seed cannot tell a change of 0.002.
+
     python -m bench canonical          # or: make bench
 """
 
@@ -26,6 +30,8 @@ VENV = ROOT / ".venv-mediapipe"
 CANONICAL = ROOT / "data" / "reference" / "canonical_face_model.obj"
 REGIONS = HERE / "data" / "facemesh_regions.json"
 RES = 512
+#: The sampler seeds each face is rendered with (the means and spreads printed).
+SEEDS = (0, 1, 2, 3)
 
 
 def ensure_venv() -> Path:
@@ -50,18 +56,19 @@ def run_facemesh(images) -> dict:
     return {k: (None if v is None else np.asarray(v)) for k, v in found.items()}
 
 
-def render_front(face, path, res: int = RES, spp: int = 16):
+def render_front(face, path, res: int = RES, spp: int = 16, seed: int = 0):
     """Render ``face`` at rest from the front (facs look) to ``path``."""
     from facerender.render.settings import RenderSettings
     from facerender.render.still import shoot, write_still
 
-    still = shoot(face, "neutral", RenderSettings(width=res, height=res, spp=spp, scene="facs"))
+    still = shoot(face, "neutral", RenderSettings(width=res, height=res, spp=spp, seed=seed, scene="facs"))
     write_still(path, still)
 
 
-def measure(face=None, keep: Path | None = None):
+def measure(face=None, keep: Path | None = None, seed: int = 0):
     """The FaceMesh fit (:class:`~facerender.lookdev.canonical.CanonicalFit`) of ``face``'s
-    frontal render (default: the bundled rig's face); the image is kept in ``keep``."""
+    frontal render with sampler ``seed`` (default: the bundled rig's face); the image is
+    kept in ``keep``."""
     from facerender.face import Face
     from facerender.files.rig import load_rig
     from facerender.lookdev.canonical import facemesh_to_model, fit_canonical, read_obj_vertices, read_regions
@@ -73,7 +80,7 @@ def measure(face=None, keep: Path | None = None):
     with tempfile.TemporaryDirectory() as tmp:
         img = Path(keep or tmp) / "neutral_front.png"
         img.parent.mkdir(parents=True, exist_ok=True)
-        render_front(face, img)
+        render_front(face, img, seed=seed)
         lm = run_facemesh([img])[str(img)]
     if lm is None:
         raise SystemExit("FaceMesh found no face in the frontal render")
@@ -91,17 +98,22 @@ def main():
     print("neutral face vs MediaPipe's canonical face (FaceMesh, similarity fit), inter-ocular distances")
     print("target: all <= 0.05, every region <= 0.07")
     out = ROOT / "bench" / "results" / "canonical"
-    fits = {}
+    table = {}  # {face: (len(SEEDS), 1 + regions) RMS}
     for name, face in faces.items():
         keep = out / name.split()[0]
-        fits[name] = measure(face, keep=keep)
-        np.save(keep / "residuals.npy", fits[name].residuals)  # (468, 3) fitted - canonical, IODs
-    print(f"{'region':10s} " + " ".join(f"{n:>14s}" for n in fits))
-    first = next(iter(fits.values()))
-    for region in ["all", *first.regions]:
-        print(f"{region:10s} " + " ".join(f"{(f.rms if region == 'all' else f.regions[region]):14.4f}"
-                                            for f in fits.values()))
-
+        rows = []
+        for seed in SEEDS:
+            fit = measure(face, keep=keep, seed=seed)
+            if seed == SEEDS[0]:
+                np.save(keep / "residuals.npy", fit.residuals)  # (468, 3) fitted - canonical, IODs
+            rows.append([fit.rms, *fit.regions.values()])
+            regions = list(fit.regions)
+        table[name] = np.array(rows)
+    print(f"mean +- standard deviation over seeds {', '.join(map(str, SEEDS))} (16 spp); worst seed in brackets")
+    print(f"{'region':10s} " + " ".join(f"{n:>24s}" for n in table))
+    for i, region in enumerate(["all", *regions]):
+        print(f"{region:10s} " + " ".join(f"{r[:, i].mean():10.4f} +- {r[:, i].std():.4f} [{r[:, i].max():.4f}]"
+                                            for r in table.values()))
 
 if __name__ == "__main__":
     main()
