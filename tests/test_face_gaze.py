@@ -140,11 +140,10 @@ def test_the_lids_follow_the_globe(face, rig):
     from facerender.face.parts.lids import EDGE_ROWS, FRONT_ROWS
 
     def upper_tip(expr):
-        part = face.part("lid_l")
         shape = face.shape(expr)
-        K = len(part._topology[1]["loop"])
-        P = np.asarray(shape["lid_l"].positions).reshape(-1, K, 3)
-        return P[FRONT_ROWS + EDGE_ROWS // 2, part._topology[1]["upper"], 2].max()
+        loop, upper = face.part("lid_l").columns(shape["skin"])
+        P = np.asarray(shape["lid_l"].positions).reshape(-1, len(loop), 3)
+        return P[FRONT_ROWS + EDGE_ROWS // 2, upper, 2].max()
 
     assert upper_tip("63C") > upper_tip("63A") > upper_tip("neutral") > upper_tip("64A") > upper_tip("64C")
 

@@ -140,11 +140,10 @@ class TestAperture:
     def margin(self, face, shape, eye="l", lid="upper"):
         """(alpha, el) of a lid's margin tips, sorted medial to lateral."""
         part = face.part(f"lid_{eye}")
-        f = part._topology[1]
-        K = len(f["loop"])
-        P = np.asarray(shape[part.name].positions, np.float64).reshape(-1, K, 3)
+        loop, upper = part.columns(shape["skin"])
+        P = np.asarray(shape[part.name].positions, np.float64).reshape(-1, len(loop), 3)
         a, e, _ = to_globe(P[TIP], part.centre, part.lateral)
-        m = f["upper"] if lid == "upper" else ~f["upper"]
+        m = upper if lid == "upper" else ~upper
         o = np.argsort(a[m])
         return a[m][o], e[m][o]
 
@@ -173,9 +172,13 @@ class TestAperture:
 
     def test_looking_up_raises_the_upper_margin(self, face, rig):
         """With 63 the upper lid follows the globe up (and with 64 down)."""
+        def upper_tip(eye, expr):
+            shape = face.shape(expr)
+            loop, upper = face.part(f"lid_{eye}").columns(shape["skin"])
+            return shape[f"lid_{eye}"].positions.reshape(-1, len(loop), 3)[TIP][upper, 2].max()
+
         for eye in ("l", "r"):
-            z = {e: face.shape(e)[f"lid_{eye}"].positions.reshape(-1, len(face.part(f"lid_{eye}")._topology[1]["loop"]), 3)
-                 [TIP][face.part(f"lid_{eye}")._topology[1]["upper"], 2].max() for e in ("neutral", "63", "64")}
+            z = {e: upper_tip(eye, e) for e in ("neutral", "63", "64")}
             assert z["63"] > z["neutral"] + 0.03 > z["64"] + 0.06  # mask units
 
     def test_the_lower_lid_rises_when_closing(self, face):
@@ -193,7 +196,7 @@ class TestSeam:
         skin = shape["skin"]
         for eye in ("l", "r"):
             part = face.part(f"lid_{eye}")
-            loop = part._topology[1]["loop"]
+            loop, _ = part.columns(skin)
             lid = shape[f"lid_{eye}"]
             np.testing.assert_allclose(lid.positions[:len(loop)], skin.positions[loop], atol=SEAM_ATOL, rtol=0)
             # every edge of the skin's opening is an edge of the lid's first ring: no crack
@@ -214,7 +217,7 @@ class TestSeam:
         angles = []
         for eye in ("l", "r"):
             part = face.part(f"lid_{eye}")
-            loop = part._topology[1]["loop"]  # the lid's columns, in its order
+            loop, _ = part.columns(skin)  # the lid's columns, in its order
             K = len(loop)
             P = np.asarray(shape[f"lid_{eye}"].positions, np.float64).reshape(-1, K, 3)
             step = P[1] - P[0]

@@ -241,6 +241,14 @@ class LidPart(Part):
             self._topology = (skin.faces, self.setup(np.asarray(skin.uv), np.asarray(skin.faces)))
         return self._topology[1]
 
+    def columns(self, skin) -> tuple[np.ndarray, np.ndarray]:
+        """The lid's columns on ``skin`` (the skin part's shape): the skin's rim vertex each
+        column starts from, in the lid's own order, and True where the column is the upper
+        lid's. A lid shape's positions are (rows, columns) row-major: reshape them
+        ``(-1, len(loop), 3)``."""
+        f = self._setup_for(skin)
+        return f["loop"], f["upper"]
+
     def skin_seam(self, skin) -> np.ndarray:
         """The skin's edge round this eye's opening: the lid's outer ring."""
         return hole_loop(np.asarray(skin.uv), np.asarray(skin.faces), self.hole)
