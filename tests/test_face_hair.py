@@ -239,31 +239,50 @@ def test_every_frame_renders_with_one_kernel(mitsuba_variant, face):
     """The curves' segment counts are padded to one (mesh.CURVE_SEGMENTS): with the brows'
     1,600 and the lashes' 400 and 200, Dr.Jit merged the curves' look-alike routines
     differently from render to render, and the render kernel (LLVM compiles a new one in
-    ~2 s) differed on each frame, even of one pose. Poses and repeats: one kernel."""
-    import drjit as dr
+    ~2 s) differed on each frame, even of one pose. Poses and repeats: one kernel.
 
+    The renders run in a process of their own, as a render command's do: Dr.Jit traces
+    every live shape, so the other scenes a test process keeps (other faces, looks) add
+    look-alike routines of their own and a second variant."""
+    import json
+    import subprocess
+    import sys
+
+    import mitsuba as mi
+
+    from facerender.render.cache import renderer_for
     from facerender.render.mesh import CURVE_SEGMENTS
     from facerender.render.settings import RenderSettings
     from facerender.render.still import shoot
-    from facerender.render.cache import renderer_for
 
     settings = RenderSettings(width=16, height=16, spp=1, seed=0, scene="facs")
     shoot(face, "neutral", settings)
     curves = [m for m in renderer_for(face, settings).meshes.meshes if hasattr(m, "stubs")]
     assert len(curves) == 6
     for c in curves:  # padded to the one count, the stubs hidden (radius 0)
-        import mitsuba as mi
-
         assert (c.strands * (c.per_strand - 1) + c.stubs) % CURVE_SEGMENTS == 0
         cp = np.asarray(mi.traverse(c.shape)["control_points"]).reshape(-1, 4)
         assert len(cp) == c.count and (cp[c.strands * c.per_strand:, 3] == 0).all()
-    hashes = []
-    dr.set_flag(dr.JitFlag.KernelHistory, True)
-    try:
-        for expr in ("1", "1", "1", "4", "12"):
-            shoot(face, expr, settings)
-            big = max(dr.kernel_history(), key=lambda k: k.get("operation_count", 0))
-            hashes.append(big["hash"])
-    finally:
-        dr.set_flag(dr.JitFlag.KernelHistory, False)
+    script = f"""
+import json
+from facerender.render import setup
+setup(quiet=True)
+import drjit as dr
+from facerender.face import Face
+from facerender.files.rig import load_rig
+from facerender.render.settings import RenderSettings
+from facerender.render.still import shoot
+face = Face(load_rig(), {DENSITY})
+settings = RenderSettings(width=16, height=16, spp=1, seed=0, scene="facs")
+shoot(face, "neutral", settings)
+dr.set_flag(dr.JitFlag.KernelHistory, True)
+hashes = []
+for expr in ("1", "1", "1", "4", "12"):
+    shoot(face, expr, settings)
+    hashes.append(max(dr.kernel_history(), key=lambda k: k.get("operation_count", 0))["hash"])
+print(json.dumps(hashes))
+"""
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    hashes = json.loads(run.stdout.strip().splitlines()[-1])
     assert len(set(hashes)) == 1, hashes
