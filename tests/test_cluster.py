@@ -158,12 +158,17 @@ def test_no_scheduler_is_one_line(tmp_path):
 #: The demo script's frames: the Ctrl-C test renders all of them, so the signal always lands
 #: while frames remain (at 12 tiny frames a quick machine could finish before it arrived).
 DEMO_FRAMES = 97
+#: Its samples a pixel: with one render kernel a 4-spp 40x40 frame takes ~0.1 s, and on a
+#: loaded machine all 97 frames once reached the client in one burst, before the signal.
+#: At 256 spp a frame is ~0.5 s of the worker's; the test still stops after the first.
+CTRL_C_SPP = "256"
 
 
 def test_ctrl_c_cancels_cleanly(tmp_path):
     out = tmp_path / "out"
     options = [*OPTIONS]
     options[options.index("--frames") + 1] = f"0:{DEMO_FRAMES - 1}"
+    options[options.index("--spp") + 1] = CTRL_C_SPP
     proc = subprocess.Popen([*FACERENDER, "render", str(SCRIPT), "--out", str(out), *options, "--workers", "1"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     wait_for_frames(out, proc)

@@ -265,15 +265,17 @@ class TestCommand:
         try:
             line = ""
             t0 = time.time()
-            while "serving" not in line and time.time() - t0 < 60:
+            # a loaded two-core machine (the other test process, a cold kernel cache) once
+            # took the command past a minute to start
+            while "serving" not in line and time.time() - t0 < 180 and proc.poll() is None:
                 line = proc.stderr.readline()
-            assert "serving http://127.0.0.1:" in line and "?token=" in line
+            assert "serving http://127.0.0.1:" in line and "?token=" in line, f"not serving after {time.time() - t0:.0f} s"
             url = line.split("serving ")[1].split()[0]
             with urllib.request.urlopen(url, timeout=10) as r:
                 assert r.status == 200 and b"<html" in r.read().lower()
         finally:
             proc.send_signal(signal.SIGINT)
-            rc = proc.wait(timeout=20)
+            rc = proc.wait(timeout=60)
         assert rc == 130
 
     @pytest.mark.parametrize("argv,message", [
