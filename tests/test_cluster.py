@@ -165,17 +165,25 @@ CTRL_C_SPP = "256"
 
 
 def test_ctrl_c_cancels_cleanly(tmp_path):
-    out = tmp_path / "out"
     options = [*OPTIONS]
     options[options.index("--frames") + 1] = f"0:{DEMO_FRAMES - 1}"
     options[options.index("--spp") + 1] = CTRL_C_SPP
-    proc = subprocess.Popen([*FACERENDER, "render", str(SCRIPT), "--out", str(out), *options, "--workers", "1"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    wait_for_frames(out, proc)
-    workers = spawned_workers(proc.pid)
-    assert workers
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
+    for attempt in range(3):
+        out = tmp_path / f"out{attempt}"
+        proc = subprocess.Popen([*FACERENDER, "render", str(SCRIPT), "--out", str(out), *options, "--workers", "1"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        wait_for_frames(out, proc)
+        workers = spawned_workers(proc.pid)
+        assert workers
+        sent = time.time()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+        if proc.returncode == 130:
+            break
+        # On a loaded machine the frames can reach the client in one burst, all before the
+        # signal: then try again. A frame written after the signal means it was ignored.
+        late = [p.name for p in frames_in(out) if p.stat().st_mtime > sent + 0.5]
+        assert proc.returncode == 0 and len(frames_in(out)) == DEMO_FRAMES and not late, (proc.returncode, late, err)
     assert proc.returncode == 130 and "interrupted" in err, err
     assert len(frames_in(out)) < DEMO_FRAMES
     assert not list(out.glob(".*partial*"))
