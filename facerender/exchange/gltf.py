@@ -241,8 +241,8 @@ def _json_value(value):
     raise TypeError(f"not JSON: {type(value).__name__}")
 
 
-def _json_bytes(doc: dict) -> bytes:
-    return json.dumps(doc, separators=(",", ":"), allow_nan=False, default=_json_value).encode("utf-8")
+def _json_text(doc: dict) -> str:
+    return json.dumps(doc, separators=(",", ":"), allow_nan=False, default=_json_value)
 
 
 def glb_bytes(doc: dict, blob: bytes) -> bytes:
@@ -250,7 +250,7 @@ def glb_bytes(doc: dict, blob: bytes) -> bytes:
     12-byte header (magic "glTF", version 2, total length), then the JSON chunk padded
     with spaces and the BIN chunk padded with zeros, each to a multiple of 4 bytes (the
     buffer's byteLength stays the unpadded length, as the specification allows)."""
-    text = _json_bytes(doc)
+    text = _json_text(doc).encode("utf-8")
     text += b" " * (-len(text) % 4)
     blob = bytes(blob) + b"\0" * (-len(blob) % 4)
     body = struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(blob), 0x004E4942) + blob
@@ -277,4 +277,4 @@ def write_gltf(path, asset: Asset) -> Path:
     if suffix == ".glb":
         return write_bytes(path, glb_bytes(doc, blob))
     doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(blob).decode("ascii")
-    return write_text(path, _json_bytes(doc).decode("utf-8"))
+    return write_text(path, _json_text(doc))

@@ -152,10 +152,8 @@ class SceneCurves:
                 for strand, radii in zip(points, np.asarray(shape.radii, np.float64)):
                     np.savetxt(f, np.column_stack([strand, radii]), fmt="%.9g")
                     f.write("\n")
-                stub = np.column_stack([np.repeat(points[:1, 0], 2, axis=0), np.zeros(2)])
-                for _ in range(self.stubs):
-                    np.savetxt(f, stub, fmt="%.9g")
-                    f.write("\n")
+                root = " ".join(f"{x:.9g}" for x in points[0, 0])
+                f.write(f"{root} 0\n{root} 0\n\n" * self.stubs)  # the stubs, one block written once
             self.shape = mi.load_dict({"type": "linearcurve", "id": name, "filename": path, "bsdf": bsdf})
         self.float_type = type(mi.traverse(self.shape)["control_points"])
 
