@@ -39,7 +39,7 @@ demo: setup
 	$(BIN)/facerender render data/scripts/demo.scr --out out/demo --preset preview
 
 # Two processes (pytest-xdist), a test file each at a time: the files' module fixtures (an
-# export, a stimulus set, a cluster) are built once. On two cores 918 s -> 665 s.
+# export, a stimulus set, a cluster) are built once. On two cores one process took 918 s, two 665 s.
 test: setup browser node
 	$(BIN)/python -m pytest -q -n auto --maxprocesses 4 --dist loadfile
 
